@@ -14,7 +14,13 @@ namespace reckon {
 // NWU one, which would read as a 90 deg heading.
 Madgwick::Madgwick(const MadgwickParams& p) noexcept : params_(p), q_(nwu_to_enu().conjugate()) {}
 
-Eigen::Quaterniond Madgwick::orientation() const noexcept { return nwu_to_enu() * q_; }
+// nwu_to_enu() * q_ written out: r = (c, 0, 0, c) has two zeros the compiler may not drop (0 * x
+// is not 0 for a NaN x), and the general product was a tenth of an update's time.
+Eigen::Quaterniond Madgwick::orientation() const noexcept {
+    constexpr double c = std::numbers::sqrt2 / 2.0;
+    return Eigen::Quaterniond(c * (q_.w() - q_.z()), c * (q_.x() - q_.y()), c * (q_.y() + q_.x()),
+                              c * (q_.z() + q_.w()));
+}
 
 void Madgwick::reset(const Eigen::Quaterniond& q0_body_to_enu) noexcept {
     q_ = (nwu_to_enu().conjugate() * q0_body_to_enu).normalized();
@@ -61,12 +67,16 @@ void Madgwick::update(const ImuSample& s, double dt_s) noexcept {
         double s3 = 2.0 * q1 * fg1 + 2.0 * q2 * fg2;
 
         if (!flags_.mag_ignored) {
-            const Eigen::Vector3d m = *s.mag_uT * (1.0 / s.mag_uT->norm());
-            // Earth-frame field h = q ⊗ m ⊗ q*, reduced to b = (|h_xy|, 0, h_z) so that the
-            // magnetometer corrects heading only (eqs. 45-46); f_b and J_b are eqs. 29-30.
-            const Eigen::Vector3d h = q_ * m;
-            const double bx = std::sqrt(h.x() * h.x() + h.y() * h.y());  // std::hypot is 5x slower here
-            const double bz = h.z();
+            // The field's earth-frame direction h = q ⊗ m ⊗ q* is reduced to b = (|h_xy|, 0, h_z)
+            // so that the magnetometer corrects heading only (eqs. 45-46); f_b and J_b are eqs.
+            // 29-30. h is rotated from the raw reading and scaled afterwards, so the square roots
+            // of |m| and of |h_xy| run side by side instead of one after the other.
+            const Eigen::Vector3d& m_raw = *s.mag_uT;
+            const double inv_m = 1.0 / std::sqrt(m_raw.squaredNorm());
+            const Eigen::Vector3d h_raw = q_ * m_raw;
+            const double bx = std::sqrt(h_raw.x() * h_raw.x() + h_raw.y() * h_raw.y()) * inv_m;  // not std::hypot: 5x slower
+            const double bz = h_raw.z() * inv_m;
+            const Eigen::Vector3d m = m_raw * inv_m;
             const double fb1 = 2.0 * bx * (0.5 - q2 * q2 - q3 * q3) + 2.0 * bz * (q1 * q3 - q0 * q2) - m.x();
             const double fb2 = 2.0 * bx * (q1 * q2 - q0 * q3) + 2.0 * bz * (q0 * q1 + q2 * q3) - m.y();
             const double fb3 = 2.0 * bx * (q0 * q2 + q1 * q3) + 2.0 * bz * (0.5 - q1 * q1 - q2 * q2) - m.z();
