@@ -58,6 +58,16 @@ target_link_libraries(reckon_node_tests PRIVATE reckon_node_lib GTest::gtest_mai
 reckon_set_warnings(reckon_node_tests)
 gtest_discover_tests(reckon_node_tests DISCOVERY_TIMEOUT 60)
 
+# Drivers against their register-level emulators; each chip family owns its list.
+set(RECKON_HW_TEST_SOURCES)
+include(hw/mpu9250_tests.cmake)
+include(hw/sx127x_tests.cmake)
+add_executable(reckon_hw_tests hw/hal_test.cpp ${RECKON_HW_TEST_SOURCES})
+target_link_libraries(reckon_hw_tests PRIVATE reckon_hw GTest::gtest_main)
+target_compile_definitions(reckon_hw_tests PRIVATE RECKON_SHARED_DIR="${RECKON_SHARED_DIR}")
+reckon_set_warnings(reckon_hw_tests)
+gtest_discover_tests(reckon_hw_tests DISCOVERY_TIMEOUT 60)
+
 add_subdirectory(integration)
 
 # The dashboard in a real headless Chromium, against the real binaries (tests/browser/README).

@@ -1,0 +1,16 @@
+# reckon_hw: the HAL, the chip drivers and their register-level emulators -- the only shared code
+# that does I/O. Each chip family owns its source list, so the families grow independently.
+set(RECKON_HW_SOURCES)
+include(linux/sources.cmake)
+include(mpu9250/sources.cmake)
+include(sx127x/sources.cmake)
+
+add_library(reckon_hw STATIC
+  clock.cpp
+  hw_error.cpp
+  ${RECKON_HW_SOURCES}
+)
+target_include_directories(reckon_hw PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(reckon_hw PUBLIC reckon_common PkgConfig::GPIOD Threads::Threads)
+target_compile_features(reckon_hw PUBLIC cxx_std_20)
+reckon_set_warnings(reckon_hw)

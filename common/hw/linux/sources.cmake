@@ -1,0 +1,4 @@
+# Linux implementations of the HAL: i2c-dev (owned by the MPU-9250 work), spidev and libgpiod
+# (owned by the SX127x work).
+list(APPEND RECKON_HW_SOURCES
+)

@@ -1,0 +1,2 @@
+list(APPEND RECKON_HW_SOURCES
+)
