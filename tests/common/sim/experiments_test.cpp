@@ -140,7 +140,8 @@ TEST(Experiments, EveryGroundPathStopsAtEveryCornerAndClosesWhereExpected) {
 
 TEST(Experiments, BoardHeadsAlongEachLegAtWalkingPace) {
     for (const char* name : {"spiral", "squares"}) {
-        const GroundPath& p = ground(*make_experiment(name));
+        const auto experiment = make_experiment(name);  // kept alive: p refers into it
+        const GroundPath& p = ground(*experiment);
         double t = 0.0;
         for (const auto& leg : p.legs()) {
             if (leg.kind == GroundPath::LegKind::roll) {
@@ -173,7 +174,8 @@ TEST(Experiments, DerivativesAreConsistentForEveryExperiment) {
 }
 
 TEST(Experiments, OpenGridPathsCarryOnFromTheirEnd) {
-    const GroundPath& p = ground(*make_experiment("spiral"));
+    const auto experiment = make_experiment("spiral");  // kept alive: p refers into it
+    const GroundPath& p = ground(*experiment);
     // The second pass starts where the first ended, heading as the first pass ended.
     const TruePose end = p.at(p.duration_s()), again = p.at(p.duration_s() + 1.0);
     EXPECT_LT((end.pos_m - again.pos_m).norm(), 1e-9);
