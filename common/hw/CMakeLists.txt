@@ -8,6 +8,7 @@ include(sx127x/sources.cmake)
 add_library(reckon_hw STATIC
   clock.cpp
   hw_error.cpp
+  lora_link.cpp
   ${RECKON_HW_SOURCES}
 )
 target_include_directories(reckon_hw PUBLIC ${PROJECT_SOURCE_DIR})
