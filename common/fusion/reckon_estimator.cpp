@@ -43,6 +43,19 @@ Eigen::Quaterniond rotation_from_vector(const Eigen::Vector3d& v) noexcept {
     return Eigen::Quaterniond(c, v.x() * s, v.y() * s, v.z() * s);
 }
 
+// asin by Abramowitz & Stegun 4.4.46 (|error| <= 2e-8 rad): the dip only feeds the disturbance
+// test (a 10 deg threshold), and the library's asin was 5 % of an update.
+double fast_asin(double x) noexcept {
+    const double ax = std::abs(x);
+    const double p = 1.5707963050 +
+                     ax * (-0.2145988016 +
+                           ax * (0.0889789874 +
+                                 ax * (-0.0501743046 +
+                                       ax * (0.0308918810 + ax * (-0.0170881256 + ax * (0.0066700901 - ax * 0.0012624911))))));
+    const double r = std::numbers::pi / 2.0 - std::sqrt(1.0 - ax) * p;
+    return x < 0.0 ? -r : r;
+}
+
 // atan2(x, y) for y > 0 and |x| < y/4 by its series (error < 4e-7 rad), else the library's.
 // Heading disagreements are mostly that small, and this runs for every magnetometer sample.
 double small_atan2(double x, double y) noexcept {
@@ -81,10 +94,15 @@ Eigen::Quaterniond ReckonEstimator::orientation_6d() const noexcept {
     return (state_.q_acc * state_.q_gyro).normalized();
 }
 
+// Every factor is stored normalised, so their product is unit to a few ulp and needs no square
+// root; the heading factor is a pure turn about z (w, 0, 0, z), so its product is written out.
+// Both matter: the attitude is read after every update (7 % of it).
 Eigen::Quaterniond ReckonEstimator::orientation() const noexcept {
     const Eigen::Quaterniond q6 = state_.q_acc * state_.q_gyro;
-    if (!params_.use_magnetometer) return q6.normalized();
-    return (state_.q_heading * q6).normalized();
+    if (!params_.use_magnetometer) return q6;
+    const double hw = state_.q_heading.w(), hz = state_.q_heading.z();
+    return Eigen::Quaterniond(hw * q6.w() - hz * q6.z(), hw * q6.x() - hz * q6.y(), hw * q6.y() + hz * q6.x(),
+                              hw * q6.z() + hz * q6.w());
 }
 
 double ReckonEstimator::heading_offset_rad() const noexcept {
@@ -245,7 +263,7 @@ void ReckonEstimator::correct_heading(const ImuSample& s, const Eigen::Matrix3d&
     const double norm = m_e.norm();
     double factor = 1.0;
     if (params_.mag_disturbance_rejection) {
-        const double dip = std::asin(std::clamp(m_e.z() / norm, -1.0, 1.0));
+        const double dip = fast_asin(std::clamp(m_e.z() / norm, -1.0, 1.0));
         factor = st.mag.update(norm, dip, omega_e.norm(), dt, params_.mag, c.mag_current_lp, c.k_mag_ref);
     }
     if (factor <= 0.0) {
