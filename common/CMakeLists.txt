@@ -17,6 +17,7 @@ add_library(reckon_common
   config/mounting.cpp
   data/imu_csv.cpp
   config/json_fields.cpp
+  config/lora_settings.cpp
   math/quaternion.cpp
   fusion/fuse_run.cpp
   fusion/madgwick.cpp
@@ -24,6 +25,7 @@ add_library(reckon_common
   fusion/registry.cpp
   wire/crc16.cpp
   wire/frames.cpp
+  wire/lora_airtime.cpp
   wire/wire_error.cpp
 )
 # Includes are spelled from the repository root ("common/math/quaternion.hpp") so that a reader

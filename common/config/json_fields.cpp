@@ -9,10 +9,13 @@ JsonFields::JsonFields(const nlohmann::json& object, std::string where)
     if (!object_.is_object()) throw ConfigError(where_ + ": expected a JSON object");
 }
 
-void JsonFields::allow_only(std::initializer_list<std::string_view> known) const {
+void JsonFields::allow_only(std::initializer_list<std::string_view> known) const { allow_only(known, {}); }
+
+void JsonFields::allow_only(std::initializer_list<std::string_view> known, std::span<const std::string_view> more) const {
     for (const auto& [key, value] : object_.items()) {
         bool found = false;
         for (const auto k : known) found = found || key == k;
+        for (const auto k : more) found = found || key == k;
         if (!found) throw ConfigError(where_ + ": unknown key '" + key + "'");
     }
 }

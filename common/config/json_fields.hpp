@@ -6,6 +6,7 @@
 
 #include <initializer_list>
 #include <string>
+#include <span>
 #include <string_view>
 
 namespace reckon {
@@ -19,6 +20,8 @@ public:
 
     /// Rejects keys outside `known`.
     void allow_only(std::initializer_list<std::string_view> known) const;
+    /// The same over two lists: a binary's own keys and a shared group (e.g. kLoraKeys).
+    void allow_only(std::initializer_list<std::string_view> known, std::span<const std::string_view> more) const;
 
     bool has(std::string_view key) const { return object_.contains(std::string(key)); }
     std::string string(std::string_view key) const;
