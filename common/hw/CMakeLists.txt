@@ -9,6 +9,8 @@ add_library(reckon_hw STATIC
   clock.cpp
   hw_error.cpp
   lora_link.cpp
+  sx127x_transceiver.cpp
+  lora_radio.cpp
   ${RECKON_HW_SOURCES}
 )
 target_include_directories(reckon_hw PUBLIC ${PROJECT_SOURCE_DIR})
