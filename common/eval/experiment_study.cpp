@@ -2,6 +2,7 @@
 
 #include "common/fusion/default_estimator.hpp"
 
+#include "common/calib/accel_ellipsoid.hpp"
 #include "common/calib/accel_six_position.hpp"
 #include "common/calib/mag_ellipsoid.hpp"
 #include "common/calib/mag_minmax.hpp"
@@ -36,21 +37,24 @@ std::vector<ImuSample> simulate(const sim::Experiment& e, const StudyOptions& op
 
 std::vector<std::string> mag_calibration_names() { return {"ellipsoid", "minmax", "none"}; }
 
+std::vector<std::string> accel_calibration_names() { return {"none", "six-position", "ellipsoid"}; }
+
 Calibration study_calibration(const StudyOptions& options) {
     const std::string& method = options.mag_calibration;
     if (method != "ellipsoid" && method != "minmax" && method != "none") {
         throw std::invalid_argument("unknown magnetometer calibration '" + method + "' (known: ellipsoid, minmax, none)");
     }
-    if (options.accel_calibration != "none" && options.accel_calibration != "six-position") {
-        throw std::invalid_argument("unknown accelerometer calibration '" + options.accel_calibration +
-                                    "' (known: none, six-position)");
+    const std::string& accel = options.accel_calibration;
+    if (accel != "none" && accel != "six-position" && accel != "ellipsoid") {
+        throw std::invalid_argument("unknown accelerometer calibration '" + accel + "' (known: none, six-position, ellipsoid)");
     }
     require_rate(options.rate_hz);
     Calibration c;
-    if (options.accel_calibration == "six-position") {
-        const auto six = sim::make_experiment("calib-accel");
-        if (!six) throw std::logic_error("the simulator has no calib-accel motion");
-        c.accel = calibrate_accel_six_position(simulate(*six, options));
+    if (accel != "none") {
+        const auto poses = sim::make_experiment("calib-accel");
+        if (!poses) throw std::logic_error("the simulator has no calib-accel motion");
+        const std::vector<ImuSample> still = simulate(*poses, options);
+        c.accel = accel == "ellipsoid" ? calibrate_accel_ellipsoid(still) : calibrate_accel_six_position(still);
     }
     if (method == "none" || !options.use_mag) return c;  // nothing to calibrate without the magnetometer
     const auto e = sim::make_experiment("calib-mag");

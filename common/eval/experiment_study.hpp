@@ -24,8 +24,10 @@ struct StudyOptions {
     /// "ellipsoid", "minmax" (the thesis's), or "none": how the magnetometer is calibrated from
     /// a simulated figure-eight (calib-mag) of the same unit.
     std::string mag_calibration = "ellipsoid";
-    /// "none" (default: the accelerometer as the raw unit reads it) or "six-position": offset and
-    /// scale fitted on a simulated calib-accel run of the same unit (calibrate_accel_six_position).
+    /// "none" (default: the accelerometer as the raw unit reads it), "six-position" (offset and
+    /// diagonal scale, calibrate_accel_six_position) or "ellipsoid" (offset and full symmetric
+    /// 3x3 matrix, calibrate_accel_ellipsoid), fitted on a simulated calib-accel run of the same
+    /// unit.
     std::string accel_calibration = "none";
 };
 
@@ -40,11 +42,14 @@ struct ExperimentResult {
 
 /// The accepted values of StudyOptions::mag_calibration.
 std::vector<std::string> mag_calibration_names();
+/// The accepted values of StudyOptions::accel_calibration.
+std::vector<std::string> accel_calibration_names();
 
-/// The magnetometer calibration the study applies: fitted by `options.mag_calibration` on a
+/// The calibration the study applies: the magnetometer fitted by `options.mag_calibration` on a
 /// simulated calib-mag run of the unit `options.seed` at `options.rate_hz` (the datasheet error
-/// model); an empty Calibration for "none". Throws std::invalid_argument for an unknown method
-/// and CalibrationRefused if the fit refuses the figure-eight.
+/// model), the accelerometer by `options.accel_calibration` on a simulated calib-accel run; no
+/// part for "none". Throws std::invalid_argument for an unknown method and CalibrationRefused
+/// if a fit refuses its motion.
 Calibration study_calibration(const StudyOptions& options);
 
 /// A simulated experiment, ready to navigate: the raw samples of the datasheet unit

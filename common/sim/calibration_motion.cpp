@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 
 namespace reckon::sim {
@@ -48,11 +49,33 @@ Envelope envelope(double u, double length, double ramp) {
 }  // namespace
 
 AccelCalibrationMotion::AccelCalibrationMotion(const AccelCalibrationParams& params) : params_(params) {
-    // Each next axis is perpendicular to the one up now, so every transition is a 90-degree turn:
-    // the smallest rotation that brings that axis up.
-    const std::array<Eigen::Vector3d, 6> up_axes = {Eigen::Vector3d::UnitZ(),  Eigen::Vector3d::UnitX(),
-                                                    Eigen::Vector3d::UnitY(),  -Eigen::Vector3d::UnitZ(),
-                                                    -Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY()};
+    // Each next face axis is perpendicular to the one up now, so every transition is a
+    // 90-degree turn: the smallest rotation that brings that axis up.
+    std::vector<Eigen::Vector3d> up_axes = {Eigen::Vector3d::UnitZ(),  Eigen::Vector3d::UnitX(),
+                                            Eigen::Vector3d::UnitY(),  -Eigen::Vector3d::UnitZ(),
+                                            -Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY()};
+    if (params_.tilted_poses) {
+        // The cube's 12 edge and 8 corner directions, each next the nearest one not yet held
+        // (a fixed order: the first nearest wins a tie), so that no turn goes half-way round.
+        std::vector<Eigen::Vector3d> rest;
+        for (int x = -1; x <= 1; ++x) {
+            for (int y = -1; y <= 1; ++y) {
+                for (int z = -1; z <= 1; ++z) {
+                    const int nonzero = (x != 0) + (y != 0) + (z != 0);
+                    if (nonzero >= 2) rest.push_back(Eigen::Vector3d(x, y, z).normalized());
+                }
+            }
+        }
+        while (!rest.empty()) {
+            const Eigen::Vector3d& now = up_axes.back();
+            std::size_t best = 0;
+            for (std::size_t i = 1; i < rest.size(); ++i) {
+                if (rest[i].dot(now) > rest[best].dot(now) + 1e-12) best = i;
+            }
+            up_axes.push_back(rest[best]);
+            rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(best));
+        }
+    }
     Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
     orientations_.push_back(q);
     for (std::size_t k = 1; k < up_axes.size(); ++k) {

@@ -13,11 +13,17 @@ namespace reckon::sim {
 struct AccelCalibrationParams {
     double hold_s = 5.0;        ///< each still orientation is held this long [s]
     double transition_s = 3.0;  ///< turning from one orientation to the next [s]
+    /// After the six faces, the board is also held on the 12 edges and 8 corners of a cube
+    /// (26 poses): the six faces fix only an offset and a diagonal scale, the tilted poses
+    /// the cross-axis terms too (calibrate_accel_ellipsoid). false: the six faces only.
+    bool tilted_poses = true;
 };
 
-/// The six-position accelerometer calibration (`calib-accel`): the board is held still with
-/// each body axis up in turn, +z, +x, +y, -z, -x, -y, for `hold_s` each, and turned by hand
-/// from one to the next in `transition_s` (a 90-degree turn with a raised-cosine rate, so the
+/// The accelerometer calibration (`calib-accel`): the board is held still with each body axis
+/// up in turn, +z, +x, +y, -z, -x, -y (the six-position sequence), then (tilted_poses) with each
+/// of the cube's 12 edge and 8 corner directions of the body up, in an order that keeps each
+/// turn short, for `hold_s` each, and turned by hand from one to the next in `transition_s`
+/// (the smallest rotation that brings the next direction up, with a raised-cosine rate, so the
 /// rate starts and ends at zero). It starts level (z up, heading east), as a board put down on
 /// a table; it turns about the sensor, so the position stays at the origin. Past the end the
 /// board stays in the last orientation.
@@ -28,11 +34,12 @@ public:
     TruePose at(double t_s) const override;
     double duration_s() const noexcept override;
 
-    /// Number of still orientations (6).
+    /// Number of still orientations (26, or 6 without tilted_poses).
     std::size_t holds() const noexcept { return orientations_.size(); }
     /// Body-to-ENU orientation of hold `k`.
     const Eigen::Quaterniond& orientation(std::size_t k) const { return orientations_.at(k); }
-    /// The body axis that points up in hold `k`, as a signed unit vector of the body frame.
+    /// The body direction that points up in hold `k`, a unit vector of the body frame (a signed
+    /// axis for the first six holds).
     Eigen::Vector3d up_axis_body(std::size_t k) const;
     /// Start and end of hold `k` [s].
     double hold_start_s(std::size_t k) const noexcept;

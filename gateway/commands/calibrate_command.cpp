@@ -1,5 +1,6 @@
 #include "gateway/commands/calibrate_command.hpp"
 
+#include "common/calib/accel_ellipsoid.hpp"
 #include "common/calib/accel_single_position.hpp"
 #include "common/calib/accel_six_position.hpp"
 #include "common/calib/calibration.hpp"
@@ -39,7 +40,8 @@ std::string numbers(const Eigen::Vector3d& v, const char* fmt) {
 }
 
 void print_fit(std::ostream& out, const char* part, const CalibrationFit& fit) {
-    out << part << ": " << fit.method << " over " << fit.samples << (fit.method == "ellipsoid" || fit.method == "minmax" ? " readings" : " samples")
+    const bool mag = std::string(part) == "mag";
+    out << part << ": " << fit.method << " over " << fit.samples << (mag ? " readings" : " samples")
         << (fit.source.empty() ? "" : " of " + fit.source) << "\n";
 }
 
@@ -112,11 +114,13 @@ std::string parts_of(const Calibration& c) {
 CalibrateCommand::CalibrateCommand(CLI::App& app)
     : sub_(app.add_subcommand("calibrate", "compute the gyro, accelerometer or magnetometer calibration from a recording")) {
     sub_->add_flag("--gyro", gyro_, "gyro bias: the mean rate over the recording's still periods (2 s or more each)");
-    sub_->add_flag("--accel", accel_, "accelerometer offset and scale: six still orientations, each axis up then down");
+    sub_->add_flag("--accel", accel_,
+                   "accelerometer offset and scale: six still orientations, each axis up then down (ellipsoid: 12 or "
+                   "more, tilted between too)");
     sub_->add_flag("--mag", mag_, "magnetometer hard and soft iron: a figure-eight through all orientations");
     sub_->add_option("--method", method_,
-                     "--accel: six-position (default; offset and scale) or single-position (the thesis: offset only, "
-                     "lying level z up); --mag: ellipsoid (default; full 3x3 soft iron) or minmax (the thesis: per axis)");
+                     "--accel: six-position (default; offset and diagonal scale), ellipsoid (offset and full symmetric 3x3 "
+                     "matrix, cross-axis terms included) or single-position (the thesis: offset only, lying level z up); --mag: ellipsoid (default; full 3x3 soft iron) or minmax (the thesis: per axis)");
     sub_->add_option("--input", input_, "IMU CSV t,gx,gy,gz,ax,ay,az,mx,my,mz (s, rad/s, m/s^2, uT), or a node's raw log");
     sub_->add_option("--output", output_,
                      "calibration JSON to write; if it exists, its other parts are kept (see --merge)");
@@ -140,13 +144,13 @@ int CalibrateCommand::run() {
         if (std::filesystem::equivalent(input_, output_, ec)) throw UsageError("--output must not be the --input file");
         if (!merge_.empty() && std::filesystem::equivalent(input_, merge_, ec)) throw UsageError("--merge must not be the --input file");
         if (gyro_ && !method.empty()) {
-            throw UsageError("--method applies to --accel (six-position, single-position) and --mag (ellipsoid, minmax), "
+            throw UsageError("--method applies to --accel (six-position, ellipsoid, single-position) and --mag (ellipsoid, minmax), "
                              "not to --gyro");
         }
         if (accel_) {
             if (method.empty()) method = "six-position";
-            if (method != "six-position" && method != "single-position") {
-                throw UsageError("--method '" + method + "' for --accel: use six-position or single-position");
+            if (method != "six-position" && method != "ellipsoid" && method != "single-position") {
+                throw UsageError("--method '" + method + "' for --accel: use six-position, ellipsoid or single-position");
             }
         }
         if (mag_) {
@@ -199,6 +203,7 @@ int CalibrateCommand::run() {
             cal.gyro = g;
         } else if (accel_) {
             AccelCalibration a = method == "six-position" ? calibrate_accel_six_position(rec.samples)
+                                 : method == "ellipsoid"  ? calibrate_accel_ellipsoid(rec.samples)
                                                           : calibrate_accel_single_position_in_recording(rec.samples);
             a.fit.source = source;
             print_fit(out, "accel", a.fit);

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <nlohmann/json.hpp>
 
@@ -23,6 +24,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <numbers>
 #include <sstream>
 
@@ -153,6 +155,48 @@ TEST_F(CalibrateCommandTest, AccelSixPositionRecoversTheSimulatedOffsetAndScale)
     EXPECT_NE(r.out.find("accel: six-position over "), std::string::npos) << r.out;
 }
 
+TEST_F(CalibrateCommandTest, AccelEllipsoidRecoversTheSymmetricPartOfTheFullMatrix) {
+    const SimulatedRun run = simulate("calib-accel", 5);
+    const std::string in = write("accel.csv", to_csv(run.samples)), out = path("cal.json");
+    const Outcome r = calibrate({"--accel", "--method", "ellipsoid", "--input", in, "--output", out});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const Calibration c = read_calibration(out);
+    ASSERT_TRUE(c.accel.has_value());
+    EXPECT_EQ(c.accel->fit.method, "ellipsoid");
+    EXPECT_EQ(c.accel->fit.quality.at("orientations"), 26.0);
+    // The still poses fix the symmetric part of A = scale * (I + cross-axis): (A A^T)^(1/2).
+    // Noise and drift leave a few mm/s^2 and under 0.05 %; the rotation part is left (below).
+    const Eigen::Matrix3d& a = run.unit.acc_matrix;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(a * a.transpose());
+    const Eigen::Matrix3d sym = es.eigenvectors() * es.eigenvalues().cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+    EXPECT_LT((c.accel->offset_mps2 - run.unit.acc_bias_mps2).cwiseAbs().maxCoeff(), 0.006)
+        << c.accel->offset_mps2.transpose() << " vs " << run.unit.acc_bias_mps2.transpose();
+    EXPECT_LT((c.accel->scale - sym).cwiseAbs().maxCoeff(), 5e-4) << c.accel->scale << "\nvs\n" << sym;
+    // What is left is a rotation (orthogonal to 5e-4), the antisymmetric cross-axis part.
+    const Eigen::Matrix3d left = c.accel->scale.inverse() * a;
+    EXPECT_LT((left * left.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-3) << left;
+    EXPECT_NE(r.out.find("accel: ellipsoid over "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(" samples of accel.csv"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("max_cross_axis_percent"), std::string::npos) << r.out;
+}
+
+TEST_F(CalibrateCommandTest, AccelEllipsoidRefusesTheSixFacesAlone) {
+    sim::AccelCalibrationParams six;
+    six.tilted_poses = false;
+    sim::SimulatedImu imu(std::make_shared<const sim::AccelCalibrationMotion>(six), sim::ImuErrorModel::datasheet(), 20.0, 5);
+    std::vector<ImuSample> samples;
+    for (int k = 0; k <= static_cast<int>(imu.trajectory().duration_s() * 20.0); ++k) samples.push_back(imu.next());
+    const std::string in = write("six.csv", to_csv(samples)), out = path("cal.json");
+    Outcome r = calibrate({"--accel", "--method", "ellipsoid", "--input", in, "--output", out});
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("refused " + in + ": only 6 distinct still orientations found (6 still periods), need 12"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    r = calibrate({"--accel", "--input", in, "--output", out});  // enough for six-position
+    EXPECT_EQ(r.status, 0) << r.err;
+}
+
 TEST_F(CalibrateCommandTest, AccelSinglePositionTakesTheLevelPose) {
     const SimulatedRun run = simulate("calib-accel", 5);
     const std::string in = write("accel.csv", to_csv(run.samples)), out = path("cal.json");
@@ -176,10 +220,10 @@ TEST_F(CalibrateCommandTest, GyroBiasFromTheStillPosesAndPartsAccumulate) {
     ASSERT_EQ(r.status, 0) << r.err;
     const Calibration g = read_calibration(out);
     ASSERT_TRUE(g.gyro.has_value());
-    // Datasheet biases reach 5 deg/s (0.087 rad/s); the six poses average it to about 1e-4.
+    // Datasheet biases reach 5 deg/s (0.087 rad/s); the 26 poses average it to about 1e-4.
     EXPECT_LT((g.gyro->bias_rads - accel.unit.gyro_bias_rads).cwiseAbs().maxCoeff(), 3e-4)
         << g.gyro->bias_rads.transpose() << " vs " << accel.unit.gyro_bias_rads.transpose();
-    EXPECT_EQ(g.gyro->fit.quality.at("still_periods"), 6.0);
+    EXPECT_EQ(g.gyro->fit.quality.at("still_periods"), 26.0);
 
     r = calibrate({"--accel", "--input", accel_in, "--output", out});
     ASSERT_EQ(r.status, 0) << r.err;
@@ -318,7 +362,7 @@ TEST_F(CalibrateCommandTest, UsageErrorsExitTwo) {
         {{"--gyro", "--input", in}, "--output is required"},
         {{"--gyro", "--input", in, "--output", in}, "--output must not be the --input file"},
         {{"--gyro", "--method", "minmax", "--input", in, "--output", out}, "not to --gyro"},
-        {{"--accel", "--method", "ellipsoid", "--input", in, "--output", out}, "use six-position or single-position"},
+        {{"--accel", "--method", "minmax", "--input", in, "--output", out}, "use six-position, ellipsoid or single-position"},
         {{"--mag", "--method", "six-position", "--input", in, "--output", out}, "use ellipsoid or minmax"},
     };
     for (const auto& [args, message] : cases) {

@@ -1,5 +1,6 @@
 # Tests of common/calib (paths relative to tests/).
 list(APPEND RECKON_MODULE_TEST_SOURCES
+  common/calib/accel_ellipsoid_test.cpp
   common/calib/accel_single_position_test.cpp
   common/calib/accel_six_position_test.cpp
   common/calib/calibration_json_test.cpp

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -12,7 +13,9 @@ namespace reckon::sim {
 namespace {
 
 TEST(AccelCalibrationMotion, SixDistinctStillOrientationsEachAxisUpAndDown) {
-    const AccelCalibrationMotion m;
+    AccelCalibrationParams six;
+    six.tilted_poses = false;
+    const AccelCalibrationMotion m(six);
     ASSERT_EQ(m.holds(), 6u);
     EXPECT_NEAR(m.duration_s(), 6 * 5.0 + 5 * 3.0, 1e-12);
     std::vector<Eigen::Vector3d> ups;
@@ -40,6 +43,38 @@ TEST(AccelCalibrationMotion, SixDistinctStillOrientationsEachAxisUpAndDown) {
     EXPECT_LT((m.up_axis_body(0) - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
     EXPECT_TRUE(m.at(m.hold_end_s(0) + 1.5).moving);
     EXPECT_GT(m.at(m.hold_end_s(0) + 1.5).gyro_rads.norm(), 0.5);
+}
+
+TEST(AccelCalibrationMotion, ThenTheCubesEdgesAndCornersUpWithShortTurns) {
+    const AccelCalibrationMotion m;  // the default, as calib-accel
+    const AccelCalibrationMotion six([] {
+        AccelCalibrationParams p;
+        p.tilted_poses = false;
+        return p;
+    }());
+    ASSERT_EQ(m.holds(), 26u);
+    EXPECT_NEAR(m.duration_s(), 26 * 5.0 + 25 * 3.0, 1e-12);
+    for (std::size_t k = 0; k < 6; ++k) {  // the six faces first, as before
+        EXPECT_LT((m.up_axis_body(k) - six.up_axis_body(k)).norm(), 1e-12) << k;
+        EXPECT_EQ(m.hold_start_s(k), six.hold_start_s(k));
+    }
+    int edges = 0, corners = 0;
+    for (std::size_t k = 6; k < m.holds(); ++k) {
+        const Eigen::Vector3d up = m.up_axis_body(k);
+        const Eigen::Vector3d scaled = up / up.cwiseAbs().maxCoeff();  // components 0 or +-1
+        const int nonzero = static_cast<int>((scaled.cwiseAbs().array() > 0.5).count());
+        EXPECT_LT((scaled - scaled.array().round().matrix()).norm(), 1e-9) << k;
+        edges += nonzero == 2;
+        corners += nonzero == 3;
+        for (std::size_t j = 0; j < k; ++j) EXPECT_GT((up - m.up_axis_body(j)).norm(), 0.5) << k << " " << j;
+        // Turns under 120 deg; still at the origin through the hold.
+        EXPECT_LT(std::acos(std::clamp(up.dot(m.up_axis_body(k - 1)), -1.0, 1.0)), 2.1) << k;
+        const TruePose p = m.at(0.5 * (m.hold_start_s(k) + m.hold_end_s(k)));
+        EXPECT_FALSE(p.moving);
+        EXPECT_LT((p.q_body_to_enu.conjugate() * Eigen::Vector3d::UnitZ() - up).norm(), 1e-9) << k;
+    }
+    EXPECT_EQ(edges, 12);
+    EXPECT_EQ(corners, 8);
 }
 
 TEST(AccelCalibrationMotion, IdealAccelerometerReadsGravityAlongEachUpAxis) {
