@@ -48,24 +48,50 @@ void GatewayApp::start() {
     } catch (const std::exception& e) {
         throw std::runtime_error("--http " + to_string(config_.http) + ": " + e.what());
     }
-    try {
-        air_.emplace(net_, config_.air,
-                     [this](std::vector<std::uint8_t> f, VirtualAirReceiver::Endpoint from) { on_air_frame(std::move(f), from); });
-    } catch (const std::exception& e) {
-        throw std::runtime_error("--air " + to_string(config_.air) + ": " + e.what());
+    hw::LoraRadioSetup setup;
+    setup.lora = config_.lora;
+    if (config_.radio == "sx127x") {
+        setup.kind = hw::LoraRadioSetup::Kind::sx127x;
+        setup.spi = config_.spi;
+        setup.gpiochip = config_.gpiochip;
+        setup.reset_line = config_.radio_reset;
+        setup.dio0_line = config_.radio_dio0;
+    } else {
+        setup.air_address = config_.air.host == "localhost" ? "127.0.0.1" : config_.air.host;
+        setup.air_port = config_.air.port;
     }
+    try {
+        radio_ = std::make_unique<hw::LoraRadio>(setup);
+    } catch (const std::exception& e) {
+        throw std::runtime_error(std::string(config_.radio == "sx127x" ? "--radio sx127x: " : "--air " + to_string(config_.air) + ": ") +
+                                 e.what());
+    }
+    // Packets arrive on the radio's thread; everything else happens on ours and the db thread.
+    link_ = std::make_unique<hw::LoraLink>(radio_->transceiver(), hw::LoraLink::Mode::always_listening,
+                                           std::chrono::milliseconds(0), 64,
+                                           [this](hw::LoraPacket p) { on_air_frame(std::move(p)); });
     db_thread_ = std::thread([this] { db_io_.run(); });
+    link_->start();
 }
 
 void GatewayApp::stop() {
     if (listener_) listener_->stop();
-    if (air_) air_->stop();
+    if (link_) link_->stop();
     db_work_.reset();
     if (db_thread_.joinable()) db_thread_.join();
 }
 
-void GatewayApp::on_air_frame(std::vector<std::uint8_t> frame, VirtualAirReceiver::Endpoint from) {
-    asio::post(db_io_, [this, frame = std::move(frame), from] {
+std::string GatewayApp::air_description() const {
+    if (radio_ && radio_->air()) return config_.air.host + ":" + std::to_string(radio_->air()->port());
+    return "sx127x:" + config_.spi;
+}
+
+void GatewayApp::on_air_frame(hw::LoraPacket packet) {
+    if (packet.crc_error) {
+        // A corrupted packet is no frame of anyone's; the link has counted it.
+        return;
+    }
+    asio::post(db_io_, [this, frame = std::move(packet.bytes), rssi = packet.rssi_dbm, snr = packet.snr_db] {
         IngestResult r;
         try {
             r = ingest_.on_frame(frame, now_ms());
@@ -78,7 +104,8 @@ void GatewayApp::on_air_frame(std::vector<std::uint8_t> frame, VirtualAirReceive
             // Log the first rejects in full and then one in a thousand: a noisy neighbour on our
             // frequency must not fill the disk.
             if (rejects_logged_ < 10 || stats_.frames_rejected % 1000 == 0) {
-                std::cerr << "reckon-gateway: rejected a " << frame.size() << "-byte frame from " << from << ": "
+                std::cerr << "reckon-gateway: rejected a " << frame.size() << "-byte frame (RSSI " << rssi << " dBm, SNR "
+                          << snr << " dB): "
                           << r.rejected << " (" << stats_.frames_rejected << " so far)\n";
             }
             ++rejects_logged_;
@@ -90,11 +117,12 @@ void GatewayApp::on_air_frame(std::vector<std::uint8_t> frame, VirtualAirReceive
             j["type"] = "fix";
             message = j.dump();
         }
-        asio::post(net_, [this, message = std::move(message), downlink = r.downlink, from] {
-            if (downlink && air_) {
-                air_->send(*downlink, from);
-                stats_.downlinks_sent.fetch_add(1, std::memory_order_relaxed);
-            }
+        // The answer goes out at once: the node listens only in a short window after its uplink.
+        if (r.downlink && link_) {
+            link_->send(std::vector<std::uint8_t>(r.downlink->begin(), r.downlink->end()));
+            stats_.downlinks_sent.fetch_add(1, std::memory_order_relaxed);
+        }
+        asio::post(net_, [this, message = std::move(message)] {
             if (!message.empty()) hub_.broadcast(message);
         });
     });

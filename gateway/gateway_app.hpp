@@ -8,7 +8,8 @@
 #include "gateway/gateway_config.hpp"
 #include "gateway/ingest.hpp"
 #include "gateway/ingest_stats.hpp"
-#include "gateway/radio/virtual_air_receiver.hpp"
+#include "common/hw/lora_link.hpp"
+#include "common/hw/lora_radio.hpp"
 #include "gateway/store/store.hpp"
 
 #include <boost/asio/executor_work_guard.hpp>
@@ -29,17 +30,18 @@ public:
     GatewayApp(boost::asio::io_context& net, const GatewayConfig& config);
     ~GatewayApp();
 
-    /// Binds the HTTP and air sockets (throws std::runtime_error naming the flag) and starts the
-    /// database thread.
+    /// Binds the HTTP socket, opens the radio (real or emulated; throws std::runtime_error naming
+    /// the flag) and starts the database thread and the radio's.
     void start();
     /// Stops accepting, drains the database thread and joins it.
     void stop();
 
     boost::asio::ip::tcp::endpoint http_endpoint() const { return listener_->local_endpoint(); }
-    boost::asio::ip::udp::endpoint air_endpoint() const { return air_->local_endpoint(); }
+    /// Where the emulated radio's virtual air is bound ("sx127x on /dev/spidev0.0" for a real one).
+    std::string air_description() const;
 
 private:
-    void on_air_frame(std::vector<std::uint8_t> frame, VirtualAirReceiver::Endpoint from);
+    void on_air_frame(hw::LoraPacket packet);
 
     boost::asio::io_context& net_;
     GatewayConfig config_;
@@ -54,7 +56,8 @@ private:
     ApiRouter router_;
     HttpContext http_ctx_;
     std::optional<Listener> listener_;
-    std::optional<VirtualAirReceiver> air_;
+    std::unique_ptr<hw::LoraRadio> radio_;
+    std::unique_ptr<hw::LoraLink> link_;
     std::chrono::steady_clock::time_point started_;
     std::uint64_t rejects_logged_ = 0;
 };

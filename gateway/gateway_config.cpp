@@ -15,7 +15,8 @@ GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConf
     const std::string where = "config file " + file.string();
     const nlohmann::json j = parse_json_config(text.str(), where);
     const JsonFields f(j, where);
-    f.allow_only({"http", "air", "db", "web", "ws_queue_limit"});
+    f.allow_only({"http", "air", "radio", "spi", "gpiochip", "radio_reset", "radio_dio0", "db", "web", "ws_queue_limit"},
+                 kLoraKeys);
     auto host_port = [&](const char* key) {
         const std::string text_value = f.string(key);
         const auto hp = parse_host_port(text_value);
@@ -24,6 +25,12 @@ GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConf
     };
     if (f.has("http")) c.http = host_port("http");
     if (f.has("air")) c.air = host_port("air");
+    if (f.has("radio")) c.radio = f.string("radio");
+    if (f.has("spi")) c.spi = f.string("spi");
+    if (f.has("gpiochip")) c.gpiochip = f.string("gpiochip");
+    if (f.has("radio_reset")) c.radio_reset = static_cast<int>(f.integer("radio_reset"));
+    if (f.has("radio_dio0")) c.radio_dio0 = static_cast<int>(f.integer("radio_dio0"));
+    read_lora_settings(f, c.lora);
     if (f.has("db")) c.db = f.string("db");
     if (f.has("web")) c.web = f.string("web");
     if (f.has("ws_queue_limit")) {
@@ -35,6 +42,11 @@ GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConf
 }
 
 void validate(const GatewayConfig& c) {
+    if (c.radio != "emulated" && c.radio != "sx127x") {
+        throw ConfigError("--radio (radio) must be emulated or sx127x, got '" + c.radio + "'");
+    }
+    if (c.radio_reset < 0 || c.radio_dio0 < 0) throw ConfigError("--reset/--dio0 (radio_reset/radio_dio0) must be line offsets");
+    validate(c.lora);
     if (c.db.empty()) throw ConfigError("--db (db) must name a file");
     std::error_code ec;
     if (!std::filesystem::is_directory(c.web, ec)) {

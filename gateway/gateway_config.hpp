@@ -1,6 +1,7 @@
 #pragma once
 
 #include "common/config/host_port.hpp"
+#include "common/config/lora_settings.hpp"
 
 #include <filesystem>
 
@@ -9,7 +10,15 @@ namespace reckon::gateway {
 /// Everything `reckon-gateway serve` needs; defaults, then a JSON config file, then flags.
 struct GatewayConfig {
     HostPort http{"127.0.0.1", 8080};  ///< dashboard and REST API
-    HostPort air{"127.0.0.1", 1700};   ///< virtual-air UDP endpoint the nodes send to
+    HostPort air{"127.0.0.1", 1700};   ///< virtual-air UDP endpoint of the emulated radio (IPv4)
+    /// "emulated": an emulated SX1276 on the virtual air at `air`; "sx127x": the chip on `spi`
+    /// (a Pi with a LoRa HAT). The same SX127x driver runs either.
+    std::string radio = "emulated";
+    std::string spi = "/dev/spidev0.0";
+    std::string gpiochip = "gpiochip0";
+    int radio_reset = 22;  ///< RESET line offset
+    int radio_dio0 = 25;   ///< DIO0 line offset
+    LoraSettings lora;     ///< must match the nodes' settings
     std::filesystem::path db = "reckon.db";
     std::filesystem::path web = "web";  ///< static dashboard files
     /// Per WebSocket client: messages waiting beyond this drop the oldest (a slow tab never
@@ -17,7 +26,8 @@ struct GatewayConfig {
     int ws_queue_limit = 512;
 };
 
-/// Reads a JSON config file (keys: http, air, db, web, ws_queue_limit) over `base`; throws
+/// Reads a JSON config file (keys: http, air, radio, spi, gpiochip, radio_reset, radio_dio0, the
+/// LoRa keys of LoraSettings, db, web, ws_queue_limit) over `base`; throws
 /// ConfigError naming the file and key.
 GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConfig base);
 

@@ -1,13 +1,15 @@
 # The node's logic is a library so that the tests exercise the same code as the binary.
 add_library(reckon_node_lib STATIC
-  air_link.cpp
   http_routes.cpp
   http_server.cpp
+  live_calibration.cpp
+  mpu9250_source.cpp
   node_app.cpp
   node_config.cpp
+  probe.cpp
   recorder.cpp
 )
-target_link_libraries(reckon_node_lib PUBLIC reckon_common Boost::system Boost::headers nlohmann_json::nlohmann_json
+target_link_libraries(reckon_node_lib PUBLIC reckon_common reckon_hw Boost::system Boost::headers nlohmann_json::nlohmann_json
   OpenSSL::Crypto Threads::Threads)
 reckon_set_warnings(reckon_node_lib)
 

@@ -1,30 +1,25 @@
 #pragma once
 
 #include "common/fusion/imu_sample.hpp"
-#include "common/sim/simulated_imu.hpp"
 
-#include <string_view>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <system_error>
 
 namespace reckon::node {
 
-/// Where the sampling loop gets its readings from.
+/// Where the node's samples come from: the MPU-9250 driver, over the real chip or its emulator.
 class ImuSource {
 public:
     virtual ~ImuSource() = default;
-    /// The next sample; called once per sample period by the sampling loop.
-    virtual ImuSample read() = 0;
-    virtual std::string_view describe() const = 0;
-};
-
-/// A simulated board pushed round one of the thesis's experiments.
-class SimulatedImuSource final : public ImuSource {
-public:
-    explicit SimulatedImuSource(sim::SimulatedImu imu) : imu_(std::move(imu)) {}
-    ImuSample read() override { return imu_.next(); }
-    std::string_view describe() const override { return "simulated MPU-9250"; }
-
-private:
-    sim::SimulatedImu imu_;
+    /// Waits for the next sample (at most a few sample periods) and reads it. An error means no
+    /// sample: the caller counts it and never uses `out`.
+    virtual std::error_code read(ImuSample& out) = 0;
+    /// "MPU-9250 (WHO_AM_I 0x71) at 0x68 on /dev/i2c-1; AK8963 ..."
+    virtual std::string describe() const = 0;
+    /// The driver's counters and last error, for /api/status.
+    virtual nlohmann::json status() const = 0;
 };
 
 }  // namespace reckon::node

@@ -5,6 +5,10 @@
 #include "common/fusion/estimator_registry.hpp"
 #include "common/nav/pipelines.hpp"
 #include "common/math/quaternion.hpp"
+#include "common/wire/lora_airtime.hpp"
+
+#include <boost/asio/ip/udp.hpp>
+#include <boost/asio/post.hpp>
 
 #include <cmath>
 #include <ctime>
@@ -50,6 +54,37 @@ std::unique_ptr<NavPipeline> make_node_pipeline(const NodeConfig& c) {
                          *parse_mounting_deg(c.mounting));
 }
 
+hw::LoraRadioSetup radio_setup(const NodeConfig& c, asio::io_context& io) {
+    hw::LoraRadioSetup r;
+    r.lora = c.lora;
+    if (c.radio == "sx127x") {
+        r.kind = hw::LoraRadioSetup::Kind::sx127x;
+        r.spi = c.spi;
+        r.gpiochip = c.gpiochip;
+        r.reset_line = c.radio_reset;
+        r.dio0_line = c.radio_dio0;
+        return r;
+    }
+    // The emulated radio binds any free port and has its gateway in range from the start.
+    asio::ip::udp::resolver resolver(io);
+    boost::system::error_code ec;
+    const auto found = resolver.resolve(asio::ip::udp::v4(), c.air.host, std::to_string(c.air.port), ec);
+    if (ec || found.empty()) throw std::runtime_error("--air " + to_string(c.air) + ": cannot resolve: " + ec.message());
+    r.air_peers.push_back({found.begin()->endpoint().address().to_string(), c.air.port});
+    return r;
+}
+
+// The class A receive window: long enough for the gateway to hear the uplink, decide and put a
+// command frame on air (its time on air plus a margin for two hops through the operating system).
+std::chrono::milliseconds receive_window(const LoraSettings& s) {
+    LoraModulation mod;
+    mod.spreading_factor = s.spreading_factor;
+    mod.bandwidth_hz = s.bandwidth_hz;
+    mod.coding_rate_denominator = s.coding_rate_denominator;
+    const double air_s = time_on_air_s(mod, wire::kCommandFrameSize);
+    return std::chrono::milliseconds(static_cast<long>(std::ceil((1.5 * air_s + 0.08) * 1000.0)));
+}
+
 }  // namespace
 
 NodeApp::NodeApp(asio::io_context& io, const NodeConfig& config, std::unique_ptr<ImuSource> imu)
@@ -58,17 +93,23 @@ NodeApp::NodeApp(asio::io_context& io, const NodeConfig& config, std::unique_ptr
       imu_(std::move(imu)),
       calibration_(load_calibration(config.calibration)),
       navigator_(make_node_pipeline(config)),
-      recorder_(config.log_dir),
-      timer_(io) {
+      recorder_(config.log_dir) {
     samples_per_fix_ = static_cast<std::uint64_t>(std::max(1.0, std::round(config_.rate_hz / config_.fix_rate_hz)));
 }
 
+NodeApp::~NodeApp() { stop(); }
+
 void NodeApp::start() {
     try {
-        air_.emplace(io_, config_.air, [this](std::span<const std::uint8_t> f) { on_downlink(f); });
+        radio_ = std::make_unique<hw::LoraRadio>(radio_setup(config_, io_));
     } catch (const std::exception& e) {
-        throw std::runtime_error("--air " + to_string(config_.air) + ": " + e.what());
+        throw std::runtime_error(std::string(config_.radio == "sx127x" ? "--radio sx127x: " : "--air: ") + e.what());
     }
+    link_ = std::make_unique<hw::LoraLink>(radio_->transceiver(), hw::LoraLink::Mode::class_a,
+                                           receive_window(config_.lora), 64, [this](hw::LoraPacket p) {
+                                               if (p.crc_error) return;  // counted by the link
+                                               asio::post(io_, [this, bytes = std::move(p.bytes)] { on_downlink(bytes); });
+                                           });
     try {
         http_.emplace(io_, config_.http, [this](const HttpRequest& req) {
             return route_node_request(req, *this, config_.token);
@@ -76,32 +117,65 @@ void NodeApp::start() {
     } catch (const std::exception& e) {
         throw std::runtime_error("--http " + to_string(config_.http) + ": " + e.what());
     }
-    started_ = std::chrono::steady_clock::now();
-    schedule_sample();
+    link_->start();
+    imu_status_ = imu_->status();
+    sensor_thread_ = std::thread([this] { sensor_loop(); });
 }
 
 void NodeApp::stop() {
+    if (stopped_) return;
     stopped_ = true;
-    timer_.cancel();
+    sensor_stop_ = true;
+    if (sensor_thread_.joinable()) sensor_thread_.join();
+    if (link_) link_->stop();
     recorder_.stop();
-    if (air_) air_->close();
     if (http_) http_->stop();
 }
 
-void NodeApp::schedule_sample() {
-    // Absolute deadlines (start + k / rate) so that timer latency never accumulates into drift.
-    const auto due = started_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                    std::chrono::duration<double>(static_cast<double>(samples_) / config_.rate_hz));
-    timer_.expires_at(due);
-    timer_.async_wait([this](const boost::system::error_code& ec) {
-        if (ec || stopped_) return;
-        on_sample();
-        schedule_sample();
-    });
+void NodeApp::sensor_loop() {
+    // The driver paces this loop: each read waits for the chip's data ready. After a failure
+    // (a NACK comes back at once) wait a sample period, so a dead bus does not spin a core.
+    const auto period = std::chrono::duration<double>(1.0 / config_.rate_hz);
+    std::uint64_t n = 0;
+    while (!sensor_stop_) {
+        ImuSample s;
+        if (const auto ec = imu_->read(s)) {
+            asio::post(io_, [this, what = ec.message(), st = imu_->status()] {
+                imu_status_ = st;
+                on_sensor_error(what);
+            });
+            std::this_thread::sleep_for(period);
+            continue;
+        }
+        // The driver's counters reach /api/status a few times a second, without a lock.
+        if (++n % 8 == 0) {
+            asio::post(io_, [this, s, st = imu_->status()] {
+                imu_status_ = st;
+                on_sample(s);
+            });
+        } else {
+            asio::post(io_, [this, s] { on_sample(s); });
+        }
+    }
 }
 
-void NodeApp::on_sample() {
-    const ImuSample raw = imu_->read();
+void NodeApp::on_sensor_error(const std::string& what) {
+    if (stopped_) return;
+    ++sensor_errors_;
+    // Say it once per outage, not once per sample period.
+    if (last_sensor_error_.empty()) {
+        const std::string detail = imu_status_.value("last_error", std::string());
+        std::cerr << "reckon-node: IMU stopped answering: " << (detail.empty() ? what : detail) << "\n";
+    }
+    last_sensor_error_ = what;
+}
+
+void NodeApp::on_sample(const ImuSample& raw) {
+    if (stopped_) return;
+    if (!last_sensor_error_.empty()) {
+        std::cerr << "reckon-node: IMU answering again\n";
+        last_sensor_error_.clear();
+    }
     ImuSample s = apply(calibration_, raw);
     if (!config_.use_mag) s.mag_uT.reset();
     const double dt = last_t_s_ ? s.t_s - *last_t_s_ : 0.0;
@@ -126,7 +200,7 @@ void NodeApp::send_fix() {
     f.fix.recording = recorder_.active();
     f.acked_command_seq = acked_command_seq_;
     const auto bytes = wire::encode_fix(f);
-    air_->send(bytes);
+    link_->send(std::vector<std::uint8_t>(bytes.begin(), bytes.end()));
 }
 
 void NodeApp::on_downlink(std::span<const std::uint8_t> frame) {
@@ -187,8 +261,16 @@ nlohmann::json NodeApp::status() const {
         {"quaternion", {nav.q_body_to_enu.w(), nav.q_body_to_enu.x(), nav.q_body_to_enu.y(), nav.q_body_to_enu.z()}},
         {"yaw_deg", e.yaw_rad * 180.0 / std::numbers::pi},
         {"stationary", nav.stationary},
-        {"frames_sent", air_ ? air_->frames_sent() : 0},
-        {"send_errors", air_ ? air_->send_errors() : 0},
+        {"imu_device", imu_->describe()},
+        {"imu_ok", last_sensor_error_.empty()},
+        {"imu_errors", sensor_errors_},
+        {"imu_last_error", last_sensor_error_},
+        {"imu_driver", imu_status_},
+        {"radio", radio_ ? radio_->describe() : std::string()},
+        {"frames_sent", link_ ? link_->stats().sent : 0},
+        {"send_errors", link_ ? link_->stats().tx_errors : 0},
+        {"frames_dropped", link_ ? link_->stats().dropped : 0},
+        {"radio_last_error", link_ ? link_->stats().last_error : std::string()},
         {"commands_received", commands_received_},
         {"acked_command_seq", acked_command_seq_},
         {"downlink_rejected", frames_rejected_},

@@ -3,7 +3,8 @@
 #include "common/calib/calibration.hpp"
 #include "common/nav/nav_pipeline.hpp"
 #include "common/wire/frames.hpp"
-#include "node/air_link.hpp"
+#include "common/hw/lora_link.hpp"
+#include "common/hw/lora_radio.hpp"
 #include "node/http_routes.hpp"
 #include "node/http_server.hpp"
 #include "node/imu_source.hpp"
@@ -11,24 +12,30 @@
 #include "node/recorder.hpp"
 
 #include <boost/asio/io_context.hpp>
-#include <boost/asio/steady_timer.hpp>
-
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <thread>
 
 namespace reckon::node {
 
-/// The running node: a sampling timer drives read -> fuse -> navigate; every fix period a fix
-/// frame goes on air; downlink commands and the HTTP trigger start and stop recordings. All on
-/// one io_context thread, so no locks.
+/// The running node. A sensor thread waits for each sample of the IMU driver (data ready by poll
+/// or INT line) and posts it to the io_context, where read -> fuse -> navigate runs; every fix
+/// period a fix frame is queued on the LoRa link, whose own thread keeps the radio (seconds on
+/// air at high spreading factors never stall sampling). Downlink commands (heard in the receive
+/// window after each uplink) and the HTTP trigger start and stop recordings. All state lives on
+/// the io_context thread; the other two threads only post to it.
 class NodeApp final : public NodeControl {
 public:
     /// Throws std::runtime_error naming the file when the configured calibration is unusable.
     NodeApp(boost::asio::io_context& io, const NodeConfig& config, std::unique_ptr<ImuSource> imu);
 
-    /// Binds the sockets and starts the timers; throws std::runtime_error naming what failed.
+    ~NodeApp() override;
+
+    /// Opens the radio (real or emulated), binds the HTTP socket and starts sampling; throws
+    /// std::runtime_error naming what failed.
     void start();
     void stop();
 
@@ -39,8 +46,9 @@ public:
     std::string stop_recording() override;
 
 private:
-    void schedule_sample();
-    void on_sample();
+    void sensor_loop();
+    void on_sample(const ImuSample& raw);
+    void on_sensor_error(const std::string& what);
     void send_fix();
     void on_downlink(std::span<const std::uint8_t> frame);
 
@@ -50,10 +58,14 @@ private:
     Calibration calibration_;
     std::unique_ptr<NavPipeline> navigator_;
     Recorder recorder_;
-    std::optional<AirLink> air_;
+    std::unique_ptr<hw::LoraRadio> radio_;
+    std::unique_ptr<hw::LoraLink> link_;
     std::optional<HttpServer> http_;
-    boost::asio::steady_timer timer_;
-    std::chrono::steady_clock::time_point started_;
+    std::thread sensor_thread_;
+    std::atomic<bool> sensor_stop_{false};
+    nlohmann::json imu_status_;         ///< the driver's counters, as last posted by the sensor thread
+    std::uint64_t sensor_errors_ = 0;
+    std::string last_sensor_error_;
     std::uint64_t samples_ = 0;
     std::uint64_t samples_per_fix_ = 1;
     std::optional<double> last_t_s_;

@@ -5,6 +5,7 @@
 #include "common/fusion/estimator_registry.hpp"
 #include "common/nav/pipelines.hpp"
 #include "common/sim/experiments.hpp"
+#include "node/mpu9250_source.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -28,8 +29,10 @@ NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig c) {
     const std::string where = "config file " + file.string();
     const nlohmann::json j = parse_json_config(text.str(), where);
     const JsonFields f(j, where);
-    f.allow_only({"node_id", "air", "imu", "http", "token", "rate_hz", "fix_rate_hz", "log_dir", "seed", "algorithm",
-                  "nav", "vehicle", "mounting", "calibration", "use_mag"});
+    f.allow_only({"node_id", "air", "imu", "i2c", "gpiochip", "imu_int", "radio", "spi", "radio_reset", "radio_dio0",
+                  "http", "token", "rate_hz", "fix_rate_hz", "log_dir", "seed", "algorithm", "nav", "vehicle",
+                  "mounting", "calibration", "use_mag"},
+                 kLoraKeys);
     if (f.has("node_id")) {
         const long long id = f.integer("node_id");
         if (id < 1 || id > 65535) throw ConfigError(where + ": key 'node_id' must be 1..65535");
@@ -38,6 +41,14 @@ NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig c) {
     if (f.has("air")) c.air = host_port(f.string("air"), where + ": key 'air'");
     if (f.has("http")) c.http = host_port(f.string("http"), where + ": key 'http'");
     if (f.has("imu")) c.imu = f.string("imu");
+    if (f.has("i2c")) c.i2c = f.string("i2c");
+    if (f.has("gpiochip")) c.gpiochip = f.string("gpiochip");
+    if (f.has("imu_int")) c.imu_int = static_cast<int>(f.integer("imu_int"));
+    if (f.has("radio")) c.radio = f.string("radio");
+    if (f.has("spi")) c.spi = f.string("spi");
+    if (f.has("radio_reset")) c.radio_reset = static_cast<int>(f.integer("radio_reset"));
+    if (f.has("radio_dio0")) c.radio_dio0 = static_cast<int>(f.integer("radio_dio0"));
+    read_lora_settings(f, c.lora);
     if (f.has("token")) c.token = f.string("token");
     if (f.has("rate_hz")) c.rate_hz = f.number("rate_hz");
     if (f.has("fix_rate_hz")) c.fix_rate_hz = f.number("fix_rate_hz");
@@ -66,14 +77,28 @@ void validate(const NodeConfig& c) {
                           std::to_string(c.fix_rate_hz));
     }
     constexpr std::string_view sim_prefix = "sim:";
-    if (c.imu.rfind(sim_prefix, 0) != 0) {
-        throw ConfigError("--imu (imu) must be sim:<experiment>, got '" + c.imu + "'");
+    if (c.imu != "mpu9250") {
+        if (c.imu.rfind(sim_prefix, 0) != 0) {
+            throw ConfigError("--imu (imu) must be sim:<experiment> (an emulated MPU-9250) or mpu9250 (the chip on --i2c), got '" +
+                              c.imu + "'");
+        }
+        const std::string_view name = std::string_view(c.imu).substr(sim_prefix.size());
+        if (!sim::experiment_path(name) && !sim::make_experiment(name)) {
+            std::string known;
+            for (const auto& n : sim::all_experiment_names()) known += (known.empty() ? "" : ", ") + n;
+            throw ConfigError("--imu (imu): unknown experiment '" + std::string(name) + "' (known: " + known + ")");
+        }
     }
-    if (!sim::experiment_path(std::string_view(c.imu).substr(sim_prefix.size()))) {
-        std::string known;
-        for (const auto& n : sim::experiment_names()) known += (known.empty() ? "" : ", ") + n;
-        throw ConfigError("--imu (imu): unknown experiment '" + c.imu.substr(sim_prefix.size()) + "' (known: " + known + ")");
+    if (!mpu9250_rate_supported(c.rate_hz)) {
+        throw ConfigError("--rate (rate_hz) must be 1000/N Hz, the MPU-9250's divider (20, 25, 40, 50, 100, 125, 200, 250, "
+                          "500, 1000, ...), got " + std::to_string(c.rate_hz));
     }
+    if (c.imu_int < -1) throw ConfigError("--imu-int (imu_int) must be a line offset, or -1 to poll");
+    if (c.radio != "emulated" && c.radio != "sx127x") {
+        throw ConfigError("--radio (radio) must be emulated or sx127x, got '" + c.radio + "'");
+    }
+    if (c.radio_reset < 0 || c.radio_dio0 < 0) throw ConfigError("--reset/--dio0 (radio_reset/radio_dio0) must be line offsets");
+    validate(c.lora);
     if (!find_estimator(c.algorithm)) {
         std::string known;
         for (const auto& e : estimator_registry()) known += (known.empty() ? "" : ", ") + std::string(e.name);

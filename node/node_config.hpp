@@ -1,6 +1,7 @@
 #pragma once
 
 #include "common/config/host_port.hpp"
+#include "common/config/lora_settings.hpp"
 #include "common/fusion/default_estimator.hpp"
 
 #include <cstdint>
@@ -13,7 +14,17 @@ namespace reckon::node {
 struct NodeConfig {
     std::uint16_t node_id = 1;
     HostPort air{"127.0.0.1", 1700};  ///< gateway's virtual-air UDP endpoint
-    std::string imu = "sim:square-4";  ///< "sim:<experiment>"
+    /// "sim:<experiment>": an emulated MPU-9250 fed by the simulator; "mpu9250": the chip on `i2c`.
+    std::string imu = "sim:square-4";
+    std::string i2c = "/dev/i2c-1";     ///< the MPU-9250's bus (imu "mpu9250")
+    std::string gpiochip = "gpiochip0";  ///< GPIO chip (name, path or number) of every line below
+    int imu_int = -1;                    ///< MPU INT line offset for data-ready by interrupt; -1: poll
+    /// "emulated": an emulated SX1276 on the virtual air (UDP to `air`); "sx127x": the chip on `spi`.
+    std::string radio = "emulated";
+    std::string spi = "/dev/spidev0.0";  ///< the SX127x's SPI device (radio "sx127x")
+    int radio_reset = 22;                ///< SX127x RESET line offset (GPIO22 on the wiring table)
+    int radio_dio0 = 25;                 ///< SX127x DIO0 line offset (GPIO25)
+    LoraSettings lora;                   ///< channel, SF, bandwidth, power: the gateway's must match
     HostPort http{"127.0.0.1", 8081};  ///< recording-trigger HTTP server
     std::string token;                 ///< Bearer token for the recording endpoints (empty: disabled)
     double rate_hz = 20.0;             ///< IMU sample rate
@@ -28,7 +39,8 @@ struct NodeConfig {
     bool use_mag = true;                       ///< false: the estimator's IMU-only variant
 };
 
-/// Reads a JSON config file (keys: node_id, air, imu, http, token, rate_hz, fix_rate_hz,
+/// Reads a JSON config file (keys: node_id, air, imu, i2c, gpiochip, imu_int, radio, spi,
+/// radio_reset, radio_dio0, the LoRa keys of LoraSettings, http, token, rate_hz, fix_rate_hz,
 /// log_dir, seed, algorithm, nav, vehicle, mounting, calibration, use_mag) over `base`. Throws ConfigError naming the file and key.
 NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig base);
 

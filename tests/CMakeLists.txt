@@ -38,6 +38,7 @@ add_executable(reckon_gateway_tests
   gateway/calibrate_command_test.cpp
   gateway/command_book_test.cpp
   gateway/fuse_command_test.cpp
+  gateway/gateway_config_test.cpp
   gateway/navigate_command_test.cpp
   gateway/ingest_test.cpp
   gateway/router_test.cpp
@@ -46,15 +47,20 @@ add_executable(reckon_gateway_tests
   gateway/store_test.cpp
 )
 target_link_libraries(reckon_gateway_tests PRIVATE reckon_gateway_lib SQLite::SQLite3 GTest::gtest_main)
+target_compile_definitions(reckon_gateway_tests PRIVATE RECKON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 reckon_set_warnings(reckon_gateway_tests)
 gtest_discover_tests(reckon_gateway_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(reckon_node_tests
   node/http_routes_test.cpp
+  node/imu_fault_test.cpp
+  node/live_calibration_test.cpp
+  node/probe_test.cpp
   node/node_config_test.cpp
   node/recorder_test.cpp
 )
 target_link_libraries(reckon_node_tests PRIVATE reckon_node_lib GTest::gtest_main)
+target_compile_definitions(reckon_node_tests PRIVATE RECKON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 reckon_set_warnings(reckon_node_tests)
 gtest_discover_tests(reckon_node_tests DISCOVERY_TIMEOUT 60)
 

@@ -5,6 +5,7 @@ list(APPEND RECKON_MODULE_SOURCES
   calib/accel_six_position.cpp
   calib/calibration.cpp
   calib/calibration_json.cpp
+  calib/calibration_procedure.cpp
   calib/gyro_bias.cpp
   calib/mag_ellipsoid.cpp
   calib/mag_fit_input.cpp

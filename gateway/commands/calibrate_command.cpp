@@ -1,14 +1,9 @@
 #include "gateway/commands/calibrate_command.hpp"
 
-#include "common/calib/accel_ellipsoid.hpp"
-#include "common/calib/accel_single_position.hpp"
-#include "common/calib/accel_six_position.hpp"
 #include "common/calib/calibration.hpp"
 #include "common/calib/calibration_error.hpp"
 #include "common/calib/calibration_json.hpp"
-#include "common/calib/gyro_bias.hpp"
-#include "common/calib/mag_ellipsoid.hpp"
-#include "common/calib/mag_minmax.hpp"
+#include "common/calib/calibration_procedure.hpp"
 #include "common/data/imu_csv.hpp"
 #include "gateway/analysis/text_file.hpp"
 
@@ -28,39 +23,6 @@ namespace {
 struct FileError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
-
-std::string numbers(const Eigen::Vector3d& v, const char* fmt) {
-    std::string out;
-    char cell[40];
-    for (int i = 0; i < 3; ++i) {
-        std::snprintf(cell, sizeof cell, fmt, v[i]);
-        out += (i ? " " : "") + std::string(cell);
-    }
-    return out;
-}
-
-void print_fit(std::ostream& out, const char* part, const CalibrationFit& fit) {
-    const bool mag = std::string(part) == "mag";
-    out << part << ": " << fit.method << " over " << fit.samples << (mag ? " readings" : " samples")
-        << (fit.source.empty() ? "" : " of " + fit.source) << "\n";
-}
-
-void print_quality(std::ostream& out, const CalibrationFit& fit) {
-    out << "  quality:\n";
-    char line[120];
-    for (const auto& [name, value] : fit.quality) {
-        std::snprintf(line, sizeof line, "    %-24s %.4g\n", name.c_str(), value);
-        out << line;
-    }
-}
-
-void print_matrix(std::ostream& out, const char* name, const Eigen::Matrix3d& m) {
-    for (int r = 0; r < 3; ++r) {
-        char line[120];
-        std::snprintf(line, sizeof line, "  %-14s %9.5f %9.5f %9.5f\n", r == 0 ? name : "", m(r, 0), m(r, 1), m(r, 2));
-        out << line;
-    }
-}
 
 /// The calibration in `file`; throws FileError saying which flag named it and what is wrong.
 Calibration load_calibration(const std::filesystem::path& file, const std::string& flag, const std::string& advice) {
@@ -101,14 +63,6 @@ void write_atomically(const std::filesystem::path& file, const std::string& text
     }
 }
 
-std::string parts_of(const Calibration& c) {
-    std::string s;
-    if (c.gyro) s += "gyro";
-    if (c.accel) s += std::string(s.empty() ? "" : ", ") + "accel";
-    if (c.mag) s += std::string(s.empty() ? "" : ", ") + "mag";
-    return s.empty() ? "nothing" : s;
-}
-
 }  // namespace
 
 CalibrateCommand::CalibrateCommand(CLI::App& app)
@@ -147,15 +101,14 @@ int CalibrateCommand::run() {
             throw UsageError("--method applies to --accel (six-position, ellipsoid, single-position) and --mag (ellipsoid, minmax), "
                              "not to --gyro");
         }
-        if (accel_) {
-            if (method.empty()) method = "six-position";
-            if (method != "six-position" && method != "ellipsoid" && method != "single-position") {
-                throw UsageError("--method '" + method + "' for --accel: use six-position, ellipsoid or single-position");
+        if (!gyro_) {
+            const CalibrationPart part = accel_ ? CalibrationPart::accel : CalibrationPart::mag;
+            const auto resolved = resolve_calibration_method(part, method);
+            if (!resolved) {
+                throw UsageError("--method '" + method + "' for --" + std::string(part_name(part)) + ": use " +
+                                 calibration_method_list(part));
             }
-        }
-        if (mag_) {
-            if (method.empty()) method = "ellipsoid";
-            if (method != "ellipsoid" && method != "minmax") throw UsageError("--method '" + method + "' for --mag: use ellipsoid or minmax");
+            method = *resolved;
         }
     } catch (const UsageError& e) {
         std::cerr << prog << e.what() << "\n";
@@ -177,7 +130,7 @@ int CalibrateCommand::run() {
         std::cerr << prog << e.what() << "\n";
         return 1;
     }
-    const std::string kept = parts_of(Calibration{gyro_ ? std::nullopt : cal.gyro, accel_ ? std::nullopt : cal.accel,
+    const std::string kept = calibration_parts(Calibration{gyro_ ? std::nullopt : cal.gyro, accel_ ? std::nullopt : cal.accel,
                                                   mag_ ? std::nullopt : cal.mag});
 
     ImuRecording rec;
@@ -193,33 +146,10 @@ int CalibrateCommand::run() {
 
     const std::string source = std::filesystem::path(input_).filename().string();
     std::ostream& out = std::cout;
+    const CalibrationPart part = gyro_ ? CalibrationPart::gyro : accel_ ? CalibrationPart::accel : CalibrationPart::mag;
     try {
-        if (gyro_) {
-            GyroCalibration g = calibrate_gyro_bias_over_still_periods(rec.samples);
-            g.fit.source = source;
-            print_fit(out, "gyro", g.fit);
-            out << "  bias_rads      " << numbers(g.bias_rads, "%9.6f") << "\n";
-            print_quality(out, g.fit);
-            cal.gyro = g;
-        } else if (accel_) {
-            AccelCalibration a = method == "six-position" ? calibrate_accel_six_position(rec.samples)
-                                 : method == "ellipsoid"  ? calibrate_accel_ellipsoid(rec.samples)
-                                                          : calibrate_accel_single_position_in_recording(rec.samples);
-            a.fit.source = source;
-            print_fit(out, "accel", a.fit);
-            out << "  offset_mps2    " << numbers(a.offset_mps2, "%9.5f") << "\n";
-            print_matrix(out, "scale", a.scale);
-            print_quality(out, a.fit);
-            cal.accel = a;
-        } else {
-            MagCalibration m = method == "ellipsoid" ? calibrate_mag_ellipsoid(rec.samples) : calibrate_mag_minmax(rec.samples);
-            m.fit.source = source;
-            print_fit(out, "mag", m.fit);
-            out << "  hard_iron_uT   " << numbers(m.hard_iron_uT, "%9.3f") << "\n";
-            print_matrix(out, "soft_iron", m.soft_iron);
-            print_quality(out, m.fit);
-            cal.mag = m;
-        }
+        // The same fit and report as the node's live `calibrate`.
+        out << calibrate_part(part, gyro_ ? "still-mean" : method, rec.samples, source, cal);
     } catch (const CalibrationRefused& e) {
         std::cerr << prog << "refused " << input_ << ": " << e.what() << "\n";
         return 1;
@@ -233,7 +163,7 @@ int CalibrateCommand::run() {
         std::cerr << prog << e.what() << "\n";
         return 1;
     }
-    out << "wrote " << output_ << " (" << parts_of(cal) << ")";
+    out << "wrote " << output_ << " (" << calibration_parts(cal) << ")";
     if (!base_note.empty()) out << "; kept " << kept << " from " << base_note;
     out << "\n";
     return 0;

@@ -25,7 +25,18 @@ ServeCommand::ServeCommand(CLI::App& app)
     : sub_(app.add_subcommand("serve", "receive fixes from the air, store them, serve the dashboard")) {
     sub_->add_option("--config", config_, "JSON config file; flags override its keys")->check(CLI::ExistingFile);
     sub_->add_option("--http", http_, "dashboard and REST API HOST:PORT, port 0 = any free (config: http)");
-    sub_->add_option("--air", air_, "virtual-air UDP HOST:PORT the nodes send to (config: air)");
+    sub_->add_option("--air", air_, "the emulated radio's virtual-air UDP HOST:PORT, port 0 = any free (config: air)");
+    sub_->add_option("--radio", radio_, "LoRa radio: emulated (an SX1276 on the virtual air) or sx127x (config: radio)");
+    sub_->add_option("--spi", spi_, "the SX127x's spidev (config: spi; default /dev/spidev0.0)");
+    sub_->add_option("--gpiochip", gpiochip_, "GPIO chip of RESET and DIO0 (config: gpiochip; default gpiochip0)");
+    sub_->add_option("--reset", reset_, "SX127x RESET line offset (config: radio_reset; default 22)");
+    sub_->add_option("--dio0", dio0_, "SX127x DIO0 line offset (config: radio_dio0; default 25)");
+    sub_->add_option("--frequency", frequency_hz_, "LoRa channel in Hz (config: frequency_hz; default 868100000)");
+    sub_->add_option("--sf", sf_, "spreading factor 7..12 (config: spreading_factor; default 7)");
+    sub_->add_option("--bw", bandwidth_hz_, "bandwidth in Hz (config: bandwidth_hz; default 125000)");
+    sub_->add_option("--cr", cr_, "coding rate denominator 5..8 (config: coding_rate; default 5)");
+    sub_->add_option("--tx-power", tx_power_, "downlink power on PA_BOOST, 2..20 dBm (config: tx_power_dbm; default 14)");
+    sub_->add_option("--sync-word", sync_word_, "sync word, 0x12 private or 0x34 LoRaWAN (config: sync_word; default 0x12)");
     sub_->add_option("--db", db_, "SQLite database file, created if missing (config: db)");
     sub_->add_option("--web", web_, "directory of the dashboard's static files (config: web)");
     sub_->add_option("--ws-queue-limit", ws_queue_limit_,
@@ -38,6 +49,17 @@ int ServeCommand::run() {
         if (sub_->count("--config")) c = load_gateway_config(config_, c);
         if (sub_->count("--http")) c.http = host_port_flag(http_, "--http");
         if (sub_->count("--air")) c.air = host_port_flag(air_, "--air");
+        if (sub_->count("--radio")) c.radio = radio_;
+        if (sub_->count("--spi")) c.spi = spi_;
+        if (sub_->count("--gpiochip")) c.gpiochip = gpiochip_;
+        if (sub_->count("--reset")) c.radio_reset = reset_;
+        if (sub_->count("--dio0")) c.radio_dio0 = dio0_;
+        if (sub_->count("--frequency")) c.lora.frequency_hz = frequency_hz_;
+        if (sub_->count("--sf")) c.lora.spreading_factor = sf_;
+        if (sub_->count("--bw")) c.lora.bandwidth_hz = bandwidth_hz_;
+        if (sub_->count("--cr")) c.lora.coding_rate_denominator = cr_;
+        if (sub_->count("--tx-power")) c.lora.tx_power_dbm = tx_power_;
+        if (sub_->count("--sync-word")) c.lora.sync_word = sync_word_;
         if (sub_->count("--db")) c.db = db_;
         if (sub_->count("--web")) c.web = web_;
         if (sub_->count("--ws-queue-limit")) {
@@ -58,9 +80,8 @@ int ServeCommand::run() {
     GatewayApp app(io, c);
     app.start();
     const auto http = app.http_endpoint();
-    const auto air = app.air_endpoint();
     std::cout << "reckon-gateway listening http=" << http.address().to_string() << ":" << http.port()
-              << " air=" << air.address().to_string() << ":" << air.port() << "\n"
+              << " air=" << app.air_description() << "\n"
               << "dashboard: http://" << (http.address().is_unspecified() ? "127.0.0.1" : http.address().to_string())
               << ":" << http.port() << "/" << std::endl;
     io.run();

@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 # End-to-end tests: start the real reckon-gateway and reckon-node binaries, talk to them over
-# loopback (UDP air, REST, WebSocket) and read the gateway's SQLite file directly.
+# loopback (the virtual air through emulated radios, REST, WebSocket) and read the gateway's SQLite file directly.
 add_executable(reckon_integration_tests
   http_client.cpp
   process.cpp
@@ -9,6 +9,7 @@ add_executable(reckon_integration_tests
 )
 target_link_libraries(reckon_integration_tests PRIVATE
   reckon_common  # the wire codec, to send hand-made and corrupt frames
+  reckon_hw      # an emulated radio of our own on the virtual air
   GTest::gtest_main
   Boost::system
   Boost::headers

@@ -6,6 +6,8 @@
 #include "tests/integration/http_client.hpp"
 #include "tests/integration/process.hpp"
 
+#include "common/hw/lora_radio.hpp"
+
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/udp.hpp>
 #include <gtest/gtest.h>
@@ -198,18 +200,22 @@ reckon::wire::FixFrame make_fix(std::uint16_t node, std::uint16_t track, std::ui
     return f;
 }
 
-// Sends datagrams to the gateway's air port from a socket of our own, like a foreign radio.
+// A radio of our own on the virtual air, with the gateway's in range: an emulated SX1276 run by
+// the real driver, like a foreign node on our channel.
 class AirSender {
 public:
-    explicit AirSender(std::uint16_t port) : socket_(io_), to_(asio::ip::make_address("127.0.0.1"), port) {
-        socket_.open(asio::ip::udp::v4());
+    explicit AirSender(std::uint16_t gateway_air_port) {
+        reckon::hw::LoraRadioSetup setup;
+        setup.air_peers.push_back({"127.0.0.1", gateway_air_port});
+        radio_ = std::make_unique<reckon::hw::LoraRadio>(setup);
     }
-    void send(std::span<const std::uint8_t> bytes) { socket_.send_to(asio::buffer(bytes.data(), bytes.size()), to_); }
+    void send(std::span<const std::uint8_t> bytes) {
+        const auto ec = radio_->transceiver().transmit(bytes);
+        ASSERT_FALSE(ec) << radio_->driver().last_error();
+    }
 
 private:
-    asio::io_context io_;
-    asio::ip::udp::socket socket_;
-    asio::ip::udp::endpoint to_;
+    std::unique_ptr<reckon::hw::LoraRadio> radio_;
 };
 
 // Starts binaries for one test and stops all of them after it, whatever the outcome, checking
@@ -251,7 +257,7 @@ protected:
         const fs::path log_dir = tmp("node-" + std::to_string(id) + "-logs");
         Process& p = spawn({kNodeBin, "run", "--air", "127.0.0.1:" + std::to_string(air_port), "--imu",
                             "sim:square-4", "--node-id", std::to_string(id), "--http", "127.0.0.1:0", "--token",
-                            "secret", "--fix-rate", "5", "--log-dir", log_dir.string()},
+                            "secret", "--fix-rate", "2", "--log-dir", log_dir.string()},
                            "node-" + std::to_string(id));
         const auto line = p.wait_for_line("reckon-node " + std::to_string(id) + " listening", kStartTimeout);
         if (!line) throw std::runtime_error("node did not report its port: " + p.describe());
@@ -463,22 +469,20 @@ TEST_F(SystemTest, RecordCommandTravelsToNodeAndBack) {
 // --- The node's own HTTP trigger ------------------------------------------------------------
 
 TEST_F(SystemTest, NodeHttpTriggerRequiresBearerToken) {
-    // The node needs somewhere to send; a socket of ours stands in for the gateway and proves
-    // the node is on air with its id.
-    asio::io_context io;
-    asio::ip::udp::socket air(io, asio::ip::udp::endpoint(asio::ip::make_address("127.0.0.1"), 0));
-    const auto node = start_node(4, air.local_endpoint().port());
+    // The node needs somewhere to send; a radio of ours stands in for the gateway and proves the
+    // node is on air with its id.
+    reckon::hw::LoraRadio listener{reckon::hw::LoraRadioSetup{}};
+    ASSERT_FALSE(listener.transceiver().start_receive()) << listener.driver().last_error();
+    const auto node = start_node(4, listener.air()->port());
 
-    std::array<std::uint8_t, 256> buf{};
-    air.non_blocking(true);
     reckon::wire::FixFrame heard;
     EXPECT_TRUE(eventually(
         [&] {
-            boost::system::error_code ec;
-            const std::size_t n = air.receive(asio::buffer(buf), 0, ec);
-            return !ec && !reckon::wire::decode_fix(std::span(buf.data(), n), heard) && heard.fix.node_id == 4;
+            std::optional<reckon::hw::LoraPacket> p;
+            if (listener.transceiver().receive(10ms, p) || !p) return false;
+            return !p->crc_error && !reckon::wire::decode_fix(p->bytes, heard) && heard.fix.node_id == 4;
         },
-        5s, 10ms))
+        5s, 1ms))
         << "the node should send valid fix frames carrying its id";
 
     const json before = get_json(node.http, "/api/status");
@@ -704,3 +708,39 @@ TEST_F(CliTest, HelpListsEveryFlag) {
 }
 
 }  // namespace
+
+// --- Hardware: probe, calibrate and a missing radio, through the binaries --------------------
+
+TEST_F(CliTest, NodeProbeFindsTheEmulatedChips) {
+    const auto r = run({kNodeBin, "probe", "--emulated"});
+    EXPECT_TRUE(r.status.clean()) << r.status.describe() << "\n" << r.err;
+    EXPECT_TRUE(contains(r.out, "MPU-9250 (WHO_AM_I 0x71)")) << r.out;
+    EXPECT_TRUE(contains(r.out, "RegVersion 0x12")) << r.out;
+    EXPECT_TRUE(contains(r.out, "noise floor RSSI")) << r.out;
+}
+
+TEST_F(CliTest, NodeProbeWithoutHardwareFailsNamingEachDevice) {
+    const auto r = run({kNodeBin, "probe", "--i2c", "/dev/i2c-reckon-none", "--spi", "/dev/spidev-reckon-none"});
+    EXPECT_TRUE(fails_naming(r, "/dev/i2c-reckon-none"));
+    EXPECT_TRUE(contains(r.err, "/dev/spidev-reckon-none")) << r.err;
+}
+
+TEST_F(CliTest, NodeCalibrateWritesOnePartPerRunAndKeepsTheOthers) {
+    const fs::path cal = tmp("cal.json");
+    const auto mag = run({kNodeBin, "calibrate", "--mag", "--output", cal.string()});
+    ASSERT_TRUE(mag.status.clean()) << mag.status.describe() << "\n" << mag.err;
+    EXPECT_TRUE(contains(mag.out, "coverage_percent")) << mag.out;
+    const auto gyro = run({kNodeBin, "calibrate", "--gyro", "--output", cal.string()});
+    ASSERT_TRUE(gyro.status.clean()) << gyro.status.describe() << "\n" << gyro.err;
+    EXPECT_TRUE(contains(gyro.out, "(gyro, mag)")) << gyro.out;
+    // Two parts at once is a usage error; nothing is written.
+    const auto both = run({kNodeBin, "calibrate", "--gyro", "--mag", "--output", cal.string()});
+    EXPECT_TRUE(both.status.exited && both.status.code == 2) << both.status.describe() << both.err;
+}
+
+TEST_F(CliTest, GatewayWithAMissingRadioFailsNamingTheDevice) {
+    const auto r = run({kGatewayBin, "serve", "--radio", "sx127x", "--spi", "/dev/spidev-reckon-none", "--db",
+                        tmp("gw.db").string(), "--web", kWebDir, "--http", "127.0.0.1:0"});
+    EXPECT_TRUE(fails_naming(r, "/dev/spidev-reckon-none"));
+    EXPECT_TRUE(contains(r.err, "--radio sx127x")) << r.err;
+}

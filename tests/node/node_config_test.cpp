@@ -54,6 +54,49 @@ TEST_F(NodeConfigTest, ReadsEveryKey) {
     EXPECT_NO_THROW(validate(c));
 }
 
+TEST_F(NodeConfigTest, ReadsTheDeviceAndRadioKeys) {
+    const NodeConfig c = load_node_config(write(R"({"imu": "mpu9250", "i2c": "/dev/i2c-3", "gpiochip": "gpiochip4",
+        "imu_int": 17, "radio": "sx127x", "spi": "/dev/spidev0.1", "radio_reset": 5, "radio_dio0": 6,
+        "frequency_hz": 915e6, "spreading_factor": 9, "bandwidth_hz": 250000, "coding_rate": 6,
+        "tx_power_dbm": 17, "sync_word": 52})"), NodeConfig{});
+    EXPECT_EQ(c.imu, "mpu9250");
+    EXPECT_EQ(c.i2c, "/dev/i2c-3");
+    EXPECT_EQ(c.gpiochip, "gpiochip4");
+    EXPECT_EQ(c.imu_int, 17);
+    EXPECT_EQ(c.radio, "sx127x");
+    EXPECT_EQ(c.spi, "/dev/spidev0.1");
+    EXPECT_EQ(c.radio_reset, 5);
+    EXPECT_EQ(c.radio_dio0, 6);
+    EXPECT_EQ(c.lora.frequency_hz, 915e6);
+    EXPECT_EQ(c.lora.spreading_factor, 9);
+    EXPECT_EQ(c.lora.bandwidth_hz, 250000);
+    EXPECT_EQ(c.lora.coding_rate_denominator, 6);
+    EXPECT_EQ(c.lora.tx_power_dbm, 17);
+    EXPECT_EQ(c.lora.sync_word, 0x34);
+    EXPECT_NO_THROW(validate(c));
+}
+
+TEST_F(NodeConfigTest, TheRaspberryPiExampleIsAValidConfig) {
+    const NodeConfig c = load_node_config(std::filesystem::path(RECKON_SOURCE_DIR) / "deploy/pi/node.json", NodeConfig{});
+    EXPECT_NO_THROW(validate(c));
+    EXPECT_EQ(c.imu, "mpu9250");
+    EXPECT_EQ(c.radio, "sx127x");
+    EXPECT_EQ(c.lora.sync_word, 0x12);
+}
+
+TEST_F(NodeConfigTest, BadDeviceAndRadioValuesNameTheirFlagAndKey) {
+    EXPECT_NE(error_of(R"({"radio": "wifi"})").find("--radio (radio)"), std::string::npos);
+    EXPECT_NE(error_of(R"({"imu": "bmi160"})").find("--imu (imu)"), std::string::npos);
+    EXPECT_NE(error_of(R"({"spreading_factor": 13})").find("--sf (spreading_factor)"), std::string::npos);
+    EXPECT_NE(error_of(R"({"bandwidth_hz": 100000})").find("--bw (bandwidth_hz)"), std::string::npos);
+    EXPECT_NE(error_of(R"({"frequency_hz": 2.4e9})").find("--frequency (frequency_hz)"), std::string::npos);
+    EXPECT_NE(error_of(R"({"coding_rate": 9})").find("--cr (coding_rate)"), std::string::npos);
+    EXPECT_NE(error_of(R"({"tx_power_dbm": 30})").find("--tx-power (tx_power_dbm)"), std::string::npos);
+    EXPECT_NE(error_of(R"({"rate_hz": 30})").find("1000/N"), std::string::npos);
+    EXPECT_NE(error_of(R"({"imu_int": -5})").find("--imu-int"), std::string::npos);
+    EXPECT_NE(error_of(R"({"spi": 3})").find("'spi'"), std::string::npos);
+}
+
 TEST_F(NodeConfigTest, BadValuesNameTheirKey) {
     EXPECT_NE(error_of(R"({"rate_hz": "fast"})").find("'rate_hz'"), std::string::npos);
     EXPECT_NE(error_of(R"({"rate_hz": 5})").find("rate_hz"), std::string::npos);
