@@ -27,7 +27,7 @@ struct GyroCalibration {
 };
 
 /// Accelerometer: the sensor model a_meas = scale * a_true + offset (scale is diagonal from the
-/// six-position fit, identity from the single-position one). Corrected specific force =
+/// six-position fit, symmetric from the ellipsoid fit, identity from the single-position one). Corrected specific force =
 /// scale^-1 (measured - offset_mps2).
 struct AccelCalibration {
     Eigen::Vector3d offset_mps2{0, 0, 0};              ///< body frame [m/s^2]
