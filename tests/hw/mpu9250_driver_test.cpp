@@ -119,7 +119,7 @@ TEST(Mpu9250Driver, IdentityAndDescription) {
     EXPECT_EQ(imu.identity().asa, (std::array<std::uint8_t, 3>{0xB0, 0xB4, 0xAA}));
     EXPECT_DOUBLE_EQ(imu.identity().asa_factor[0], 1.0 + (0xB0 - 128) / 256.0);
     const std::string d = imu.describe();
-    EXPECT_NE(d.find("MPU-9250 (WHO_AM_I 0x71) at 0x68 on emulated MPU-9250"), std::string::npos) << d;
+    EXPECT_NE(d.find("MPU-9250 (WHO_AM_I 0x71) at 0x68 on emulated I2C bus"), std::string::npos) << d;
     EXPECT_NE(d.find("ASA 0xB0 0xB4 0xAA"), std::string::npos) << d;
 }
 
@@ -158,7 +158,7 @@ TEST(Mpu9250Driver, RefusesAnUnknownChipNamingWhatItRead) {
     const std::string& m = imu.status().last_error;
     EXPECT_NE(m.find("read 0x12"), std::string::npos) << m;
     EXPECT_NE(m.find("0x71 (MPU-9250)"), std::string::npos) << m;
-    EXPECT_NE(m.find("emulated MPU-9250"), std::string::npos) << m;
+    EXPECT_NE(m.find("emulated I2C bus"), std::string::npos) << m;
     // Nothing was written to a chip that is not ours.
     EXPECT_TRUE(writes_in(rig.emu.log()).empty());
     ImuSample s;
@@ -485,7 +485,7 @@ TEST(Mpu9250Driver, NackIsRetriedCountedThenReportedWithTheDevice) {
     EXPECT_EQ(imu.status().retries, 2u + 2u);
     EXPECT_EQ(imu.status().consecutive_failures, 1u);
     const std::string& m = imu.status().last_error;
-    EXPECT_NE(m.find("MPU-9250 at 0x68 on emulated MPU-9250"), std::string::npos) << m;
+    EXPECT_NE(m.find("MPU-9250 at 0x68 on emulated I2C bus"), std::string::npos) << m;
     EXPECT_NE(m.find("3 attempts"), std::string::npos) << m;
     EXPECT_NE(m.find("did not acknowledge"), std::string::npos) << m;
     EXPECT_TRUE(imu.read(s));

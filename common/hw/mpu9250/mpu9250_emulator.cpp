@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
 namespace reckon::hw {
@@ -77,7 +76,7 @@ public:
             if (*next > now) clock.sleep_for(*next - now);
         }
     }
-    std::string describe() const override { return emu_.describe() + " INT pin"; }
+    std::string describe() const override { return "emulated MPU-9250 INT pin"; }
 
 private:
     Mpu9250Emulator& emu_;
@@ -95,12 +94,8 @@ Mpu9250Emulator::~Mpu9250Emulator() = default;
 
 GpioLine& Mpu9250Emulator::int_line() { return *int_line_; }
 
-std::string Mpu9250Emulator::describe() const {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "emulated MPU-9250 (WHO_AM_I 0x%02X) at 0x%02X", static_cast<unsigned>(config_.who_am_i),
-                  config_.ad0_high ? 0x69u : 0x68u);
-    return buf;
-}
+// The bus's name, as a device path would be: the driver adds the chip and address itself.
+std::string Mpu9250Emulator::describe() const { return "emulated I2C bus"; }
 
 void Mpu9250Emulator::set_stuck(bool on) {
     if (stuck_ && !on) {
