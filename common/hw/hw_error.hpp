@@ -24,6 +24,17 @@ std::error_code make_error_code(Errc e) noexcept;
 /// "what on where: message (errno N)" for logs and exceptions.
 std::string describe_error(const std::string& what, const std::string& where, std::error_code ec);
 
+/// A device that could not be opened or set up: code() is the errno (or hw::Errc), what() the
+/// whole sentence as given -- std::system_error would append the errno's text a second time.
+class DeviceError : public std::system_error {
+public:
+    DeviceError(std::error_code ec, std::string message) : std::system_error(ec), message_(std::move(message)) {}
+    const char* what() const noexcept override { return message_.c_str(); }
+
+private:
+    std::string message_;
+};
+
 }  // namespace reckon::hw
 
 template <>

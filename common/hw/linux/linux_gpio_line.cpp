@@ -12,9 +12,9 @@
 namespace reckon::hw {
 namespace {
 
-std::system_error gpio_error(int err, const std::string& what, const std::string& where) {
+DeviceError gpio_error(int err, const std::string& what, const std::string& where) {
     const std::error_code ec(err ? err : EIO, std::system_category());
-    return std::system_error(ec, describe_error(what, where, ec));
+    return DeviceError(ec, describe_error(what, where, ec));
 }
 
 bool parse_offset(const std::string& s, unsigned& offset) {

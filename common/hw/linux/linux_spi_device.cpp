@@ -13,19 +13,19 @@
 namespace reckon::hw {
 namespace {
 
-std::system_error spi_error(int err, const std::string& what, const std::string& path) {
+DeviceError spi_error(int err, const std::string& what, const std::string& path) {
     const std::error_code ec(err, std::system_category());
     std::string msg = describe_error(what, path, ec);
     if (err == ENOENT) msg += "; is SPI enabled (raspi-config, or dtparam=spi=on in config.txt)?";
     if (err == EACCES) msg += "; is the user in the spi group?";
-    return std::system_error(ec, msg);
+    return DeviceError(ec, msg);
 }
 
 }  // namespace
 
 LinuxSpiDevice::LinuxSpiDevice(std::string path, SpiSettings settings) : path_(std::move(path)), settings_(settings) {
-    if (settings_.mode > 3) throw std::system_error(EINVAL, std::system_category(), path_ + ": SPI mode must be 0..3");
-    if (settings_.speed_hz == 0) throw std::system_error(EINVAL, std::system_category(), path_ + ": SPI speed must be > 0 Hz");
+    if (settings_.mode > 3) throw DeviceError(std::error_code(EINVAL, std::system_category()), path_ + ": SPI mode must be 0..3");
+    if (settings_.speed_hz == 0) throw DeviceError(std::error_code(EINVAL, std::system_category()), path_ + ": SPI speed must be > 0 Hz");
     fd_ = ::open(path_.c_str(), O_RDWR | O_CLOEXEC);
     if (fd_ < 0) throw spi_error(errno, "open", path_);
     const auto check = [&](unsigned long request, void* arg, const char* what) {

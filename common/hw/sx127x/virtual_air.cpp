@@ -38,9 +38,9 @@ std::uint64_t get_u64(const std::uint8_t* p) {
     return v;
 }
 
-std::system_error os_error(const std::string& what, const std::string& where) {
+DeviceError os_error(const std::string& what, const std::string& where) {
     const std::error_code ec(errno, std::system_category());
-    return std::system_error(ec, describe_error(what, where, ec));
+    return DeviceError(ec, describe_error(what, where, ec));
 }
 
 }  // namespace
