@@ -4,9 +4,11 @@
 
 #include "common/calib/accel_ellipsoid.hpp"
 #include "common/calib/accel_six_position.hpp"
+#include "common/calib/gyro_bias.hpp"
 #include "common/calib/mag_ellipsoid.hpp"
 #include "common/calib/mag_minmax.hpp"
 #include "common/fusion/estimator_registry.hpp"
+#include "common/nav/gyro_bias_prior.hpp"
 #include "common/sim/experiments.hpp"
 #include "common/sim/imu_error_model.hpp"
 #include "common/sim/simulated_imu.hpp"
@@ -39,6 +41,8 @@ std::vector<std::string> mag_calibration_names() { return {"ellipsoid", "minmax"
 
 std::vector<std::string> accel_calibration_names() { return {"none", "six-position", "ellipsoid"}; }
 
+std::vector<std::string> gyro_calibration_names() { return {"none", "still-mean"}; }
+
 Calibration study_calibration(const StudyOptions& options) {
     const std::string& method = options.mag_calibration;
     if (method != "ellipsoid" && method != "minmax" && method != "none") {
@@ -48,13 +52,19 @@ Calibration study_calibration(const StudyOptions& options) {
     if (accel != "none" && accel != "six-position" && accel != "ellipsoid") {
         throw std::invalid_argument("unknown accelerometer calibration '" + accel + "' (known: none, six-position, ellipsoid)");
     }
+    const std::string& gyro = options.gyro_calibration;
+    if (gyro != "none" && gyro != "still-mean") {
+        throw std::invalid_argument("unknown gyro calibration '" + gyro + "' (known: none, still-mean)");
+    }
     require_rate(options.rate_hz);
     Calibration c;
-    if (accel != "none") {
+    if (accel != "none" || gyro != "none") {
         const auto poses = sim::make_experiment("calib-accel");
         if (!poses) throw std::logic_error("the simulator has no calib-accel motion");
         const std::vector<ImuSample> still = simulate(*poses, options);
-        c.accel = accel == "ellipsoid" ? calibrate_accel_ellipsoid(still) : calibrate_accel_six_position(still);
+        if (accel == "ellipsoid") c.accel = calibrate_accel_ellipsoid(still);
+        if (accel == "six-position") c.accel = calibrate_accel_six_position(still);
+        if (gyro == "still-mean") c.gyro = calibrate_gyro_bias_over_still_periods(still);
     }
     if (method == "none" || !options.use_mag) return c;  // nothing to calibrate without the magnetometer
     const auto e = sim::make_experiment("calib-mag");
@@ -80,6 +90,7 @@ StudyRun simulate_study_run(const std::string& experiment, const Calibration& ca
     run.length_m = e->length_m;
     run.rate_hz = options.rate_hz;
     run.samples = simulate(*e, options);
+    run.gyro_bias_prior_sigma_rads = gyro_bias_prior_sigma_rads(calibration);
     for (ImuSample& s : run.samples) {
         s = apply(calibration, s);
         if (!options.use_mag) s.mag_uT.reset();
@@ -89,7 +100,7 @@ StudyRun simulate_study_run(const std::string& experiment, const Calibration& ca
 
 ExperimentResult navigate_study_run(const StudyRun& run, const std::string& algorithm, const StudyOptions& options) {
     auto pipeline = make_pipeline(options.nav, build_estimator(algorithm, options.use_mag), options.vehicle,
-                                  run.rate_hz);
+                                  run.rate_hz, Eigen::Quaterniond::Identity(), run.gyro_bias_prior_sigma_rads);
     if (!pipeline) throw std::invalid_argument("unknown navigation pipeline '" + options.nav + "' (known: strapdown, thesis)");
     const std::vector<NavState> states = navigate_recording(*pipeline, run.samples);
 

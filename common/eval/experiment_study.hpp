@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,11 @@ struct StudyOptions {
     /// 3x3 matrix, calibrate_accel_ellipsoid), fitted on a simulated calib-accel run of the same
     /// unit.
     std::string accel_calibration = "none";
+    /// "none" (default: the starting rest alone gives the gyro bias) or "still-mean": the bias
+    /// averaged over the still poses of the same simulated calib-accel run
+    /// (calibrate_gyro_bias_over_still_periods); the navigator then weighs its starting rest
+    /// against it (NavigatorParams::gyro_bias_prior_sigma_rads).
+    std::string gyro_calibration = "none";
 };
 
 /// One estimator on one experiment, scored as the thesis's tables 8-21 are.
@@ -44,11 +50,13 @@ struct ExperimentResult {
 std::vector<std::string> mag_calibration_names();
 /// The accepted values of StudyOptions::accel_calibration.
 std::vector<std::string> accel_calibration_names();
+/// The accepted values of StudyOptions::gyro_calibration.
+std::vector<std::string> gyro_calibration_names();
 
 /// The calibration the study applies: the magnetometer fitted by `options.mag_calibration` on a
 /// simulated calib-mag run of the unit `options.seed` at `options.rate_hz` (the datasheet error
-/// model), the accelerometer by `options.accel_calibration` on a simulated calib-accel run; no
-/// part for "none". Throws std::invalid_argument for an unknown method and CalibrationRefused
+/// model), the accelerometer by `options.accel_calibration` and the gyro by
+/// `options.gyro_calibration` on one simulated calib-accel run; no part for "none". Throws std::invalid_argument for an unknown method and CalibrationRefused
 /// if a fit refuses its motion.
 Calibration study_calibration(const StudyOptions& options);
 
@@ -60,11 +68,14 @@ struct StudyRun {
     Polyline truth;
     double length_m = 0.0;
     double rate_hz = 20.0;
+    /// Finite when `samples` are gyro-calibrated: the residual bias's sigma the navigator is
+    /// given (calibrated_gyro_bias_sigma_rads() of the calibration's uncertainty) [rad/s].
+    double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity();
 };
 
 /// Simulates `experiment` (a name of sim::experiment_names() or any make_experiment ground path)
 /// at `options.seed` and `options.rate_hz` with the datasheet error model, and applies
-/// `calibration`. Throws std::invalid_argument for an unknown or non-ground experiment or a rate
+/// `calibration` (with a gyro part, the run carries its residual-bias sigma). Throws std::invalid_argument for an unknown or non-ground experiment or a rate
 /// that is not positive and finite.
 StudyRun simulate_study_run(const std::string& experiment, const Calibration& calibration,
                             const StudyOptions& options);

@@ -2,11 +2,19 @@
 
 #include "common/math/quaternion.hpp"
 #include "common/nav/gravity.hpp"
+#include "common/nav/gyro_bias_prior.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace reckon {
+namespace {
+
+/// A sample variance from fewer readings is itself too uncertain to weigh a mean by (from 10 it
+/// is within about 50 % at 1 sigma): until then a calibrated gyro keeps its prior.
+constexpr std::size_t kMinRestSamplesToWeigh = 10;
+
+}  // namespace
 
 Navigator::Navigator(std::unique_ptr<Estimator> estimator, const NavigatorParams& p)
     : estimator_(std::move(estimator)), params_(p), detector_(p.zero_velocity, p.sample_rate_hz) {
@@ -38,10 +46,22 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
     ImuSample s = raw;
     const Eigen::Vector3d gyro_vehicle = params_.mounting * raw.gyro_rads;
     if (initial_rest_) {
-        initial_gyro_sum_ += gyro_vehicle;
         ++initial_gyro_count_;
-        const Eigen::Vector3d mean = initial_gyro_sum_ / static_cast<double>(initial_gyro_count_);
-        if (mean.norm() <= params_.max_initial_gyro_bias_rads) gyro_bias_rads_ = mean;
+        const Eigen::Vector3d delta = gyro_vehicle - initial_gyro_mean_;
+        initial_gyro_mean_ += delta / static_cast<double>(initial_gyro_count_);
+        initial_gyro_m2_ += delta.cwiseProduct(gyro_vehicle - initial_gyro_mean_);
+        const Eigen::Vector3d& mean = initial_gyro_mean_;
+        if (mean.norm() <= params_.max_initial_gyro_bias_rads) {
+            if (!std::isfinite(params_.gyro_bias_prior_sigma_rads)) {
+                gyro_bias_rads_ = mean;
+            } else if (initial_gyro_count_ >= kMinRestSamplesToWeigh) {
+                // Calibrated samples: the prior is a residual bias of zero. The rest's own sample
+                // variance says how much its mean knows (more if the sensor sat quieter).
+                const Eigen::Vector3d variance = initial_gyro_m2_ / static_cast<double>(initial_gyro_count_ - 1);
+                gyro_bias_rads_ = combine_gyro_bias(Eigen::Vector3d::Zero(), params_.gyro_bias_prior_sigma_rads, mean,
+                                                    variance, initial_gyro_count_);
+            }
+        }
     }
     s.gyro_rads = gyro_vehicle - gyro_bias_rads_;
     s.acc_mps2 = params_.mounting * raw.acc_mps2;

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -54,6 +55,14 @@ struct NavigatorParams {
     /// unless that mean exceeds this: then the sensor was not at rest [rad/s] (0.2: 11 deg/s,
     /// twice the MPU-9250's initial tolerance).
     double max_initial_gyro_bias_rads = 0.2;
+    /// Finite when the samples arrive gyro-calibrated (a still-mean bias already taken off): the
+    /// bias left at the start is then zero to within this, one sigma per axis [rad/s] (see
+    /// calibrated_gyro_bias_sigma_rads()). The starting rest's mean is then weighed against that
+    /// prior by inverse variance (its own variance being the rest's sample variance / N) instead
+    /// of replacing it: at 20 Hz a 3 s rest knows the bias to about 0.008 deg/s, a 2 min still
+    /// calibration to about 0.002 deg/s, and 0.005 deg/s over a 24 s gyro-only push is 0.1 deg of
+    /// tilt, 0.02 m/s^2 of false acceleration. Infinity: raw samples, the rest's mean is the bias.
+    double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity();
     /// At a motion onset, integrate again from the start of the detector's window (the motion
     /// began up to a window before the detector saw it); false: from the onset sample only.
     bool onset_lookback = true;
@@ -98,7 +107,10 @@ private:
     double segment_start_t_s_ = 0.0;
     Eigen::Vector3d gyro_bias_rads_{0, 0, 0};
     bool initial_rest_ = true;  ///< no motion seen since the start
-    Eigen::Vector3d initial_gyro_sum_{0, 0, 0};
+    // Running mean and sum of squared deviations (Welford) of the vehicle-frame gyro over the
+    // starting rest, per axis.
+    Eigen::Vector3d initial_gyro_mean_{0, 0, 0};
+    Eigen::Vector3d initial_gyro_m2_{0, 0, 0};
     std::size_t initial_gyro_count_ = 0;
     std::optional<SegmentCorrection> correction_;
     struct Delayed {

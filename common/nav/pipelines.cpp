@@ -54,11 +54,13 @@ NavigatorParams strapdown_params(Vehicle v, double sample_rate_hz) {
 }
 
 std::unique_ptr<NavPipeline> make_pipeline(std::string_view nav, std::unique_ptr<Estimator> estimator, Vehicle v,
-                                           double sample_rate_hz, const Eigen::Quaterniond& mounting) {
+                                           double sample_rate_hz, const Eigen::Quaterniond& mounting,
+                                           double gyro_bias_prior_sigma_rads) {
     if (nav == "thesis") return std::make_unique<ThesisNavigator>(std::move(estimator), sample_rate_hz, mounting);
     if (nav == "strapdown") {
         NavigatorParams p = strapdown_params(v, sample_rate_hz);
         p.mounting = mounting;
+        p.gyro_bias_prior_sigma_rads = gyro_bias_prior_sigma_rads;
         return std::make_unique<Navigator>(std::move(estimator), p);
     }
     return nullptr;

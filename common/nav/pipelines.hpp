@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string_view>
@@ -25,10 +26,14 @@ std::string_view vehicle_name(Vehicle v);
 /// The strapdown pipeline's parameters for a vehicle at a sample rate.
 NavigatorParams strapdown_params(Vehicle v, double sample_rate_hz);
 
-/// "thesis" or "strapdown" (the default); nullptr for another name.
+/// "thesis" or "strapdown" (the default); nullptr for another name. `gyro_bias_prior_sigma_rads`
+/// is finite when the samples arrive gyro-calibrated: the residual bias's sigma
+/// (NavigatorParams::gyro_bias_prior_sigma_rads, calibrated_gyro_bias_sigma_rads()); the thesis
+/// pipeline takes no bias at rest and ignores it.
 std::unique_ptr<NavPipeline> make_pipeline(std::string_view nav, std::unique_ptr<Estimator> estimator, Vehicle v,
                                            double sample_rate_hz,
-                                           const Eigen::Quaterniond& mounting = Eigen::Quaterniond::Identity());
+                                           const Eigen::Quaterniond& mounting = Eigen::Quaterniond::Identity(),
+                                           double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity());
 
 /// Median rate of a recording from its time stamps [Hz] (robust to jitter and repeated times).
 double estimate_rate_hz(const std::vector<ImuSample>& samples);

@@ -5,6 +5,7 @@
 #include "common/data/imu_csv.hpp"
 #include "common/fusion/default_estimator.hpp"
 #include "common/fusion/estimator_registry.hpp"
+#include "common/nav/gyro_bias_prior.hpp"
 #include "common/nav/pipelines.hpp"
 #include "gateway/analysis/text_file.hpp"
 #include "gateway/analysis/track_csv.hpp"
@@ -87,7 +88,10 @@ int NavigateCommand::run() {
         if (no_mag_) s.mag_uT.reset();
     }
 
-    pipeline = make_pipeline(nav_, build_estimator(algorithm_, !no_mag_), vehicle, estimate_rate_hz(rec.samples), mounting);
+    // A calibration with a gyro part leaves a small, known residual bias: the navigator weighs
+    // the starting rest against it instead of trusting the rest alone.
+    pipeline = make_pipeline(nav_, build_estimator(algorithm_, !no_mag_), vehicle, estimate_rate_hz(rec.samples), mounting,
+                             gyro_bias_prior_sigma_rads(calibration));
     const std::vector<NavState> track = navigate_recording(*pipeline, rec.samples);
 
     const std::filesystem::path final_path(output_);

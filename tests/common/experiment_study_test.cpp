@@ -8,12 +8,15 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <vector>
 
 namespace reckon {
 namespace {
 
 struct Summary {
-    double displacement_pct = 0, turn_pct = 0, final_pct = 0, worst_pct = 0;
+    double displacement_pct = 0, turn_pct = 0, final_pct = 0;
+    double worst_pct = 0;                  ///< the worst single run's displacement or turn error
+    double worst_experiment_mean_pct = 0;  ///< the worst experiment's seed-mean displacement or turn
 };
 
 // The eleven experiments of the thesis through the strapdown pipeline with its default estimator,
@@ -22,18 +25,55 @@ Summary study(StudyOptions options) {
     Summary s;
     const auto names = sim::experiment_names();
     const double n = static_cast<double>(names.size()) * 4.0;
+    std::vector<double> displacement(names.size(), 0.0), turn(names.size(), 0.0);
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
         options.seed = seed;
-        for (const auto& name : names) {
-            const ExperimentResult r = run_experiment(name, default_study_algorithm(), options);
-            EXPECT_FALSE(r.track.empty()) << name;
+        for (std::size_t i = 0; i < names.size(); ++i) {
+            const ExperimentResult r = run_experiment(names[i], default_study_algorithm(), options);
+            EXPECT_FALSE(r.track.empty()) << names[i];
             s.displacement_pct += r.error.displacement_pct / n;
             s.turn_pct += r.error.turn_pct / n;
             s.final_pct += r.error.final_pct / n;
             s.worst_pct = std::max({s.worst_pct, r.error.displacement_pct, r.error.turn_pct});
+            displacement[i] += r.error.displacement_pct / 4.0;
+            turn[i] += r.error.turn_pct / 4.0;
         }
     }
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        s.worst_experiment_mean_pct = std::max({s.worst_experiment_mean_pct, displacement[i], turn[i]});
+    }
     return s;
+}
+
+TEST(ExperimentStudy, StrapdownWithEveryPartCalibratedMeetsAllTargets) {
+    // Issue 4's targets with the magnetometer (ellipsoid, calib-mag), the accelerometer
+    // (ellipsoid) and the gyro (still-mean over calib-accel's poses) calibrated, the navigator
+    // weighing its starting rest against the gyro calibration: seeds 1-4 measured
+    // 0.35 / 0.54 / 1.10 % (displacement, turn, final), every experiment's seed-mean <= 0.97 %
+    // (line-28's turn error; 1.66 % without the gyro calibration).
+    StudyOptions o;
+    o.accel_calibration = "ellipsoid";
+    o.gyro_calibration = "still-mean";
+    const Summary s = study(o);
+    EXPECT_LE(s.displacement_pct, 0.5);
+    EXPECT_LE(s.turn_pct, 1.0);
+    EXPECT_LE(s.final_pct, 2.0);
+    EXPECT_LE(s.worst_experiment_mean_pct, 1.5);
+}
+
+TEST(ExperimentStudy, GyroStillMeanCalibrationComesFromTheAccelerometerPoses) {
+    StudyOptions o;
+    o.gyro_calibration = "still-mean";
+    const Calibration c = study_calibration(o);
+    ASSERT_TRUE(c.gyro.has_value());
+    EXPECT_EQ(c.gyro->fit.method, "still-mean");
+    EXPECT_FALSE(c.accel.has_value());  // accel_calibration "none": the poses serve the gyro only
+    // The datasheet unit's bias is up to 5 deg/s: the fit finds a non-zero one.
+    EXPECT_GT(c.gyro->bias_rads.norm(), 1e-3);
+    const StudyRun calibrated = simulate_study_run("line-4", c, o);
+    EXPECT_TRUE(std::isfinite(calibrated.gyro_bias_prior_sigma_rads));
+    EXPECT_GT(calibrated.gyro_bias_prior_sigma_rads, 0.0);
+    EXPECT_FALSE(std::isfinite(simulate_study_run("line-4", Calibration{}, o).gyro_bias_prior_sigma_rads));
 }
 
 TEST(ExperimentStudy, StrapdownWithCalibratedAccelerometerMeetsTurnAndFinalTargets) {
@@ -106,6 +146,9 @@ TEST(ExperimentStudy, RefusesUnknownNamesWithAReason) {
     EXPECT_THROW(run_experiment("square-4", "reckon", o), std::invalid_argument);
     o = {};
     o.accel_calibration = "twelve-position";
+    EXPECT_THROW(run_experiment("square-4", "reckon", o), std::invalid_argument);
+    o = {};
+    o.gyro_calibration = "six-position";
     EXPECT_THROW(run_experiment("square-4", "reckon", o), std::invalid_argument);
     o = {};
     o.rate_hz = 0.0;

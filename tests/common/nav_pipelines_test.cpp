@@ -1,5 +1,7 @@
 #include "common/fusion/estimator.hpp"
 #include "common/fusion/registry.hpp"
+#include "common/nav/gyro_bias_prior.hpp"
+#include "common/nav/navigator.hpp"
 #include "common/nav/pipelines.hpp"
 #include "common/nav/thesis_navigator.hpp"
 #include "common/math/quaternion.hpp"
@@ -8,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace reckon {
@@ -63,6 +67,34 @@ TEST(Pipelines, NamesAndVehicles) {
     EXPECT_EQ(make_pipeline("thesis", make_estimator("madgwick"), Vehicle::board, 20)->name(), "thesis");
     EXPECT_EQ(make_pipeline("strapdown", make_estimator("madgwick"), Vehicle::board, 20)->name(), "strapdown");
     EXPECT_EQ(make_pipeline("kalman", make_estimator("madgwick"), Vehicle::board, 20), nullptr);
+}
+
+TEST(Pipelines, AGyroCalibrationGivesTheStrapdownPipelineItsPrior) {
+    // No gyro part: raw samples, no prior.
+    EXPECT_FALSE(std::isfinite(gyro_bias_prior_sigma_rads(Calibration{})));
+    Calibration c;
+    c.gyro = GyroCalibration{};
+    c.gyro->fit.quality["bias_uncertainty_rads"] = 3e-5;
+    const double sigma = gyro_bias_prior_sigma_rads(c);
+    EXPECT_NEAR(sigma, calibrated_gyro_bias_sigma_rads(3e-5), 1e-18);
+    EXPECT_GT(sigma, 3e-5);  // the drift since the calibration adds to its own uncertainty
+    // make_pipeline hands the prior on: a rest whose mean is far less certain than the prior
+    // moves the bias only a little, where a raw pipeline takes the mean.
+    auto rest_bias = [](double prior_sigma_rads) {
+        auto pipeline = make_pipeline("strapdown", make_estimator("madgwick"), Vehicle::board, 20.0,
+                                      Eigen::Quaterniond::Identity(), prior_sigma_rads);
+        ImuSample s;
+        s.acc_mps2 = {0, 0, 9.8};
+        for (int i = 0; i < 20; ++i) {
+            s.t_s = i * 0.05;
+            s.gyro_rads = Eigen::Vector3d(0.002 + (i % 2 ? 0.01 : -0.01), 0, 0);
+            pipeline->update(s, 0.05);
+        }
+        return dynamic_cast<const Navigator&>(*pipeline).gyro_bias_rads().x();
+    };
+    EXPECT_NEAR(rest_bias(std::numeric_limits<double>::infinity()), 0.002, 1e-15);
+    // Rest variance of the mean (20 * 0.01^2 / 19) / 20 = 5.26e-6 against a prior of 1e-6.
+    EXPECT_NEAR(rest_bias(1e-3), 0.002 * 1e-6 / (1e-6 + 1e-4 / 19.0), 1e-12);
 }
 
 TEST(Pipelines, RateFromJitteryAndRepeatedTimes) {

@@ -1,5 +1,6 @@
 #include "common/fusion/registry.hpp"
 #include "common/nav/gravity.hpp"
+#include "common/nav/gyro_bias_prior.hpp"
 #include "common/nav/navigator.hpp"
 #include "common/nav/zero_velocity_detector.hpp"
 #include "common/sim/experiments.hpp"
@@ -7,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace reckon {
 namespace {
@@ -111,6 +114,68 @@ TEST(Navigator, RestartTrackPutsPositionBackToOrigin) {
     EXPECT_GT(nav.state().pos_m.x(), 1.0);
     nav.restart_track();
     EXPECT_EQ(nav.state().pos_m, Eigen::Vector3d::Zero());
+}
+
+TEST(GyroBiasPrior, WeighsTheRestMeanAgainstThePriorByInverseVariance) {
+    // Prior sigma 0.002 rad/s (variance 4e-6). Per-sample variance 4e-4 over 100 samples is a
+    // variance of the mean of 4e-6 on x and y (weight 1/2), 1.2e-3 / 100 = 1.2e-5 on z (1/4).
+    const Eigen::Vector3d prior(0.010, 0.0, -0.004);
+    const Eigen::Vector3d mean(0.004, -0.002, 0.008);
+    const Eigen::Vector3d variance(4e-4, 4e-4, 1.2e-3);
+    const Eigen::Vector3d b = combine_gyro_bias(prior, 0.002, mean, variance, 100);
+    EXPECT_NEAR(b.x(), 0.007, 1e-15);
+    EXPECT_NEAR(b.y(), -0.001, 1e-15);
+    EXPECT_NEAR(b.z(), -0.004 + 0.25 * 0.012, 1e-15);
+    // No prior (raw samples): the mean; no rest: the prior; a perfectly known prior: the prior.
+    EXPECT_EQ(combine_gyro_bias(prior, std::numeric_limits<double>::infinity(), mean, variance, 100), mean);
+    EXPECT_EQ(combine_gyro_bias(prior, 0.002, mean, variance, 0), prior);
+    EXPECT_EQ(combine_gyro_bias(prior, 0.0, mean, variance, 100), prior);
+    EXPECT_EQ(combine_gyro_bias(prior, 0.002, mean, Eigen::Vector3d::Zero(), 100), mean);
+}
+
+TEST(GyroBiasPrior, CalibratedSigmaAddsTheDriftSinceInQuadrature) {
+    // sqrt(0.003^2 + 0.0004^2 * 100 s) = sqrt(9e-6 + 1.6e-5) = 0.005 rad/s.
+    EXPECT_NEAR(calibrated_gyro_bias_sigma_rads(0.003, 100.0, 0.0004), 0.005, 1e-15);
+    EXPECT_NEAR(calibrated_gyro_bias_sigma_rads(std::numeric_limits<double>::quiet_NaN(), 100.0, 0.0004), 0.004, 1e-15);
+    // The default: the simulator's 0.0005 deg/s/sqrt(s) over 120 s, 0.0055 deg/s.
+    EXPECT_NEAR(calibrated_gyro_bias_sigma_rads(0.0) * 180.0 / std::numbers::pi, 0.0005 * std::sqrt(120.0), 1e-12);
+}
+
+// 40 samples at rest whose gyro alternates m +- a per axis: mean m, sample variance 40 a^2 / 39.
+Eigen::Vector3d bias_after_rest(double prior_sigma_rads, int samples) {
+    NavigatorParams p;
+    p.gyro_bias_prior_sigma_rads = prior_sigma_rads;
+    Navigator nav(make_estimator("madgwick"), p);
+    ImuSample s;
+    s.acc_mps2 = {0, 0, 9.8};
+    for (int i = 0; i < samples; ++i) {
+        s.t_s = i * 0.05;
+        const double sign = i % 2 == 0 ? 1.0 : -1.0;
+        s.gyro_rads = Eigen::Vector3d(0.003, -0.001, 0.002) + sign * Eigen::Vector3d(0.004, 0.004, 0.002);
+        nav.update(s, 0.05);
+        EXPECT_TRUE(nav.state().stationary) << i;
+    }
+    return nav.gyro_bias_rads();
+}
+
+TEST(Navigator, RawGyroTakesTheStartingRestMeanAsBias) {
+    EXPECT_LT((bias_after_rest(std::numeric_limits<double>::infinity(), 40) - Eigen::Vector3d(0.003, -0.001, 0.002)).norm(),
+              1e-15);
+}
+
+TEST(Navigator, CalibratedGyroWeighsTheStartingRestAgainstItsPrior) {
+    // Variance of the rest's mean: (40 a^2 / 39) / 40 = a^2 / 39 per axis; the prior's residual
+    // bias is 0 with sigma 0.0005 rad/s.
+    const double prior_var = 0.0005 * 0.0005;
+    const Eigen::Vector3d a(0.004, 0.004, 0.002), m(0.003, -0.001, 0.002);
+    const Eigen::Vector3d b = bias_after_rest(0.0005, 40);
+    for (int i = 0; i < 3; ++i) {
+        const double rest_var = a[i] * a[i] / 39.0;
+        EXPECT_NEAR(b[i], m[i] * prior_var / (prior_var + rest_var), 1e-12) << i;
+    }
+    EXPECT_LT(b.norm(), 0.75 * m.norm());  // pulled towards the prior, not replaced by the rest
+    // Fewer than ten samples say too little about their own spread: the prior stands.
+    EXPECT_EQ(bias_after_rest(0.0005, 9), Eigen::Vector3d::Zero());
 }
 
 }  // namespace
