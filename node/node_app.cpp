@@ -3,6 +3,7 @@
 #include "common/calib/calibration_json.hpp"
 #include "common/config/mounting.hpp"
 #include "common/fusion/estimator_registry.hpp"
+#include "common/nav/gyro_bias_prior.hpp"
 #include "common/nav/pipelines.hpp"
 #include "common/math/quaternion.hpp"
 #include "common/wire/lora_airtime.hpp"
@@ -48,10 +49,11 @@ Calibration load_calibration(const std::filesystem::path& file) {
     return c;
 }
 
-std::unique_ptr<NavPipeline> make_node_pipeline(const NodeConfig& c) {
-    // validate() has checked every name, so nothing here can come back empty.
+std::unique_ptr<NavPipeline> make_node_pipeline(const NodeConfig& c, const Calibration& calibration) {
+    // validate() has checked every name, so nothing here can come back empty. A gyro-calibrated
+    // unit weighs its starting rest against the calibration instead of replacing it.
     return make_pipeline(c.nav, build_estimator(c.algorithm, c.use_mag), *parse_vehicle(c.vehicle), c.rate_hz,
-                         *parse_mounting_deg(c.mounting));
+                         *parse_mounting_deg(c.mounting), gyro_bias_prior_sigma_rads(calibration));
 }
 
 hw::LoraRadioSetup radio_setup(const NodeConfig& c, asio::io_context& io) {
@@ -92,7 +94,7 @@ NodeApp::NodeApp(asio::io_context& io, const NodeConfig& config, std::unique_ptr
       config_(config),
       imu_(std::move(imu)),
       calibration_(load_calibration(config.calibration)),
-      navigator_(make_node_pipeline(config)),
+      navigator_(make_node_pipeline(config, calibration_)),
       recorder_(config.log_dir) {
     samples_per_fix_ = static_cast<std::uint64_t>(std::max(1.0, std::round(config_.rate_hz / config_.fix_rate_hz)));
 }

@@ -4,6 +4,7 @@
 #include "common/calib/calibration_json.hpp"
 #include "common/data/imu_csv.hpp"
 #include "common/eval/experiment_study.hpp"
+#include "common/nav/gyro_bias_prior.hpp"
 #include "common/fusion/estimator_registry.hpp"
 #include "common/nav/pipelines.hpp"
 #include "common/sim/experiments.hpp"
@@ -209,6 +210,10 @@ AnalyzeCommand::AnalyzeCommand(CLI::App& app)
     sub_->add_option("--rate", rate_, "with --all-experiments: sample rate in Hz, 20-1000 (default 20)");
     sub_->add_option("--mag-calibration", mag_calibration_,
                      "with --all-experiments: ellipsoid (default), minmax (the thesis's) or none, fitted on a simulated figure-eight");
+    sub_->add_option("--accel-calibration", accel_calibration_,
+                     "with --all-experiments: none (default), six-position or ellipsoid, fitted on the simulated calib-accel poses");
+    sub_->add_option("--gyro-calibration", gyro_calibration_,
+                     "with --all-experiments: none (default) or still-mean, from the simulated calib-accel poses");
     sub_->add_option("--experiments", experiments_,
                      "with --all-experiments: a comma-separated subset (default the eleven: see simulate --list)");
     sub_->add_option("--jobs", jobs_, "threads (default: one per core)");
@@ -269,7 +274,8 @@ int AnalyzeCommand::run_recording() {
     try {
         if (input_.empty()) throw UsageError("--input is required (or --all-experiments)");
         if (shape_.empty() && truth_shape_.empty()) throw UsageError("--shape NAME or --truth-shape FILE is required with --input");
-        for (const char* flag : {"--seed", "--rate", "--mag-calibration", "--per-experiment", "--experiments"}) {
+        for (const char* flag : {"--seed", "--rate", "--mag-calibration", "--accel-calibration", "--gyro-calibration",
+                                 "--per-experiment", "--experiments"}) {
             if (sub_->count(flag)) throw UsageError(std::string(flag) + " only applies to --all-experiments");
         }
         if (nav_.empty()) nav_ = "strapdown";
@@ -328,6 +334,7 @@ int AnalyzeCommand::run_recording() {
         }
         run.experiment = label;
         run.rate_hz = estimate_rate_hz(rec.samples);
+        run.gyro_bias_prior_sigma_rads = gyro_bias_prior_sigma_rads(calibration);
         run.samples = std::move(rec.samples);
         run.truth = truth.path;
         run.length_m = truth.length_m;
@@ -402,6 +409,14 @@ int AnalyzeCommand::run_study() {
         if (std::find(methods.begin(), methods.end(), mag_calibration_) == methods.end()) {
             throw UsageError("--mag-calibration '" + mag_calibration_ + "': expected " + joined(methods));
         }
+        const auto accel_methods = accel_calibration_names();
+        if (std::find(accel_methods.begin(), accel_methods.end(), accel_calibration_) == accel_methods.end()) {
+            throw UsageError("--accel-calibration '" + accel_calibration_ + "': expected " + joined(accel_methods));
+        }
+        const auto gyro_methods = gyro_calibration_names();
+        if (std::find(gyro_methods.begin(), gyro_methods.end(), gyro_calibration_) == gyro_methods.end()) {
+            throw UsageError("--gyro-calibration '" + gyro_calibration_ + "': expected " + joined(gyro_methods));
+        }
         if (!experiments_.empty()) {
             std::set<std::string> seen;
             std::size_t pos = 0;
@@ -425,6 +440,8 @@ int AnalyzeCommand::run_study() {
         base.vehicle = c.vehicle;
         base.use_mag = !no_mag_;
         base.mag_calibration = mag_calibration_;
+        base.accel_calibration = accel_calibration_;
+        base.gyro_calibration = gyro_calibration_;
     } catch (const UsageError& e) {
         std::cerr << "reckon-gateway analyze: " << e.what() << "\n";
         return 2;
@@ -455,7 +472,7 @@ int AnalyzeCommand::run_study() {
         });
         progress.finish();
     } catch (const CalibrationRefused& e) {
-        std::cerr << "reckon-gateway analyze: the simulated magnetometer calibration was refused: " << e.what() << "\n";
+        std::cerr << "reckon-gateway analyze: a simulated calibration was refused: " << e.what() << "\n";
         return 1;
     } catch (const std::exception& e) {
         std::cerr << "reckon-gateway analyze: " << e.what() << "\n";
@@ -464,8 +481,15 @@ int AnalyzeCommand::run_study() {
 
     const std::string mag_text = no_mag_                        ? "magnetometer off"
                                  : mag_calibration_ == "none" ? "magnetometer uncalibrated"
-                                                              : "magnetometer calibrated by a " + mag_calibration_ +
-                                                                    " fit on a simulated figure-eight";
+                                                              : "magnetometer calibrated by the " + mag_calibration_ +
+                                                                    " fit on a simulated figure-eight" +
+                                                                    (accel_calibration_ == "none" ? std::string()
+                                                                                                  : ", accelerometer by " + accel_calibration_) +
+                                                                    (gyro_calibration_ == "none" ? std::string()
+                                                                                                 : ", gyro by " + gyro_calibration_) +
+                                                                    (accel_calibration_ == "none" && gyro_calibration_ == "none"
+                                                                         ? std::string()
+                                                                         : " on the simulated calib-accel poses");
     const std::string default_algorithm = default_study_algorithm();
     if (format_ == "csv") {
         std::cout << kCsvHeader << "\n";
@@ -487,6 +511,8 @@ int AnalyzeCommand::run_study() {
                             {"vehicle", vehicle_text(c.vehicle)},
                             {"magnetometer", !no_mag_},
                             {"mag_calibration", no_mag_ ? "none" : mag_calibration_},
+                            {"accel_calibration", accel_calibration_},
+                            {"gyro_calibration", gyro_calibration_},
                             {"pipelines", nlohmann::json::array()}};
         for (std::size_t n = 0; n < nn; ++n) {
             nlohmann::json p = {{"nav", navs[n]}, {"experiments", nlohmann::json::array()}};

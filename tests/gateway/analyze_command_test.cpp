@@ -318,6 +318,9 @@ TEST_F(AnalyzeCommandTest, UsageErrorsExitTwoAndNameTheFlag) {
         {{"--all-experiments", "--seed", "-1"}, "--seed must be a whole number"},
         {{"--all-experiments", "--rate", "10"}, "--rate must be 20..1000 Hz"},
         {{"--all-experiments", "--mag-calibration", "sphere"}, "--mag-calibration 'sphere'"},
+        {{"--all-experiments", "--accel-calibration", "minmax"}, "--accel-calibration 'minmax'"},
+        {{"--all-experiments", "--gyro-calibration", "kalman"}, "--gyro-calibration 'kalman'"},
+        {{"--input", in, "--shape", "square-4", "--gyro-calibration", "still-mean"}, "--gyro-calibration only applies to --all-experiments"},
         {{"--all-experiments", "--experiments", "line-4,hexagon"}, "--experiments: unknown experiment 'hexagon'"},
     };
     for (const Case& c : cases) {
@@ -420,6 +423,24 @@ TEST_F(AnalyzeCommandTest, StudyRanksOverallAsTheMeanOfTheExperiments) {
     EXPECT_EQ(j["pipelines"][0].at("experiments")[0].at("experiment"), "line-4");
     EXPECT_EQ(j["pipelines"][0].at("overall")[0].at("algorithm"), "reckon");
     EXPECT_EQ(j["pipelines"][0].at("overall")[0].at("experiments"), 1);
+    EXPECT_EQ(j.at("accel_calibration"), "none");
+}
+
+TEST_F(AnalyzeCommandTest, StudyWithEverySensorCalibratedDoesBetterOnTheLongLine) {
+    // line-28's long push is where the accelerometer's cross-axis error and the gyro bias of a
+    // short starting rest show; calibrating both on the simulated poses cuts the final error.
+    const auto final_pct = [&](std::vector<std::string> extra) {
+        std::vector<std::string> args = {"--all-experiments", "--experiments", "line-28", "--algorithms", "madgwick",
+                                         "--nav", "strapdown", "--format", "json", "--seed", "3"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const Outcome r = analyze(args);
+        EXPECT_EQ(r.status, 0) << r.err;
+        const auto j = nlohmann::json::parse(r.out);
+        return j["pipelines"][0]["experiments"][0]["results"][0].at("final_pct").get<double>();
+    };
+    const double mag_only = final_pct({});
+    const double all = final_pct({"--accel-calibration", "ellipsoid", "--gyro-calibration", "still-mean"});
+    EXPECT_LT(all, 0.6 * mag_only) << "mag only " << mag_only << " %, all calibrated " << all << " %";
 }
 
 TEST(ErrorTable, RanksNonFiniteRowsLastAndAverages) {
