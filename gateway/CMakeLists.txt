@@ -5,6 +5,7 @@ reckon_set_warnings(reckon_gateway_store)
 # The gateway's logic is a library so that the tests exercise the same code as the binary.
 add_library(reckon_gateway_lib STATIC
   analysis/error_table.cpp
+  analysis/partial_file.cpp
   analysis/quaternion_csv.cpp
   analysis/text_file.cpp
   analysis/track_csv.cpp

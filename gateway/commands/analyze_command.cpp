@@ -9,6 +9,7 @@
 #include "common/nav/pipelines.hpp"
 #include "common/sim/experiments.hpp"
 #include "gateway/analysis/error_table.hpp"
+#include "gateway/analysis/partial_file.hpp"
 #include "gateway/analysis/text_file.hpp"
 #include "gateway/analysis/track_plot.hpp"
 #include "gateway/analysis/truth_shape.hpp"
@@ -113,20 +114,7 @@ void write_plot(const std::filesystem::path& dir, const std::string& label, cons
     plot.corners = error.corners;
     const std::string svg = render_track_svg(plot);
     const std::filesystem::path path = dir / (file_part(label) + "-" + file_part(nav) + "-" + file_part(algorithm) + ".svg");
-    const std::filesystem::path tmp = path.string() + ".partial";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << svg;
-        out.close();
-        if (!out) {
-            std::error_code ec;
-            std::filesystem::remove(tmp, ec);
-            throw std::runtime_error("--plots: cannot write " + path.string());
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) throw std::runtime_error("--plots: cannot write " + path.string() + ": " + ec.message());
+    write_file_atomically(path, svg, "--plots");
 }
 
 /// A progress bar on stderr, drawn only when stderr is a terminal (a pipe or a log file gets

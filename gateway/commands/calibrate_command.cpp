@@ -5,6 +5,7 @@
 #include "common/calib/calibration_json.hpp"
 #include "common/calib/calibration_procedure.hpp"
 #include "common/data/imu_csv.hpp"
+#include "gateway/analysis/partial_file.hpp"
 #include "gateway/analysis/text_file.hpp"
 
 #include <nlohmann/json.hpp>
@@ -43,25 +44,6 @@ Calibration load_calibration(const std::filesystem::path& file, const std::strin
     return c;
 }
 
-/// Writes beside the destination and renames when complete, so that a failed run leaves the
-/// previous file (which may hold the other parts) as it was.
-void write_atomically(const std::filesystem::path& file, const std::string& text) {
-    const std::filesystem::path tmp = file.string() + ".partial";
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw FileError("--output " + file.string() + ": cannot create " + tmp.string());
-    const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    const bool closed = std::fclose(f) == 0;
-    std::error_code ec;
-    if (!written || !closed) {
-        std::filesystem::remove(tmp, ec);
-        throw FileError("--output " + file.string() + ": could not write " + tmp.string() + " (disk full?)");
-    }
-    std::filesystem::rename(tmp, file, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        throw FileError("--output " + file.string() + ": cannot replace it: " + ec.message());
-    }
-}
 
 }  // namespace
 
@@ -158,8 +140,8 @@ int CalibrateCommand::run() {
     nlohmann::json j;
     to_json(j, cal);
     try {
-        write_atomically(output_, j.dump(2) + "\n");
-    } catch (const FileError& e) {
+        write_file_atomically(output_, j.dump(2) + "\n", "--output");
+    } catch (const std::runtime_error& e) {
         std::cerr << prog << e.what() << "\n";
         return 1;
     }

@@ -4,6 +4,7 @@
 #include "common/eval/orientation_error.hpp"
 #include "common/fusion/estimator_registry.hpp"
 #include "common/fusion/fuse_run.hpp"
+#include "gateway/analysis/partial_file.hpp"
 #include "gateway/analysis/quaternion_csv.hpp"
 #include "gateway/analysis/text_file.hpp"
 
@@ -182,26 +183,18 @@ int FuseCommand::run() {
 
     // Write next to the destination and rename when complete: a failed run leaves any previous
     // output as it was, never a half-written file.
-    const std::filesystem::path final_path(output_);
-    const std::filesystem::path tmp_path = final_path.string() + ".partial";
-    std::FILE* out = std::fopen(tmp_path.c_str(), "wb");
-    if (!out) {
-        std::cerr << "reckon-gateway fuse: --output " << output_ << ": cannot create " << tmp_path.string() << "\n";
-        return 1;
-    }
     try {
+        PartialFile out(output_, "--output");
         std::vector<double> t(rec.samples.size());
         for (std::size_t i = 0; i < t.size(); ++i) t[i] = rec.samples[i].t_s;
-        QuaternionCsvWriter writer(out, algorithm_ == "all");
+        QuaternionCsvWriter writer(out.file(), algorithm_ == "all");
         for (const Job& j : jobs) writer.rows(t, j.result, j.info->name);
         writer.finish();
-        std::fclose(out);
-        std::filesystem::rename(tmp_path, final_path);
+        out.commit();
     } catch (const std::exception& e) {
-        std::fclose(out);
-        std::error_code ec;
-        std::filesystem::remove(tmp_path, ec);
-        std::cerr << "reckon-gateway fuse: --output " << output_ << ": " << e.what() << "\n";
+        const std::string what = e.what();
+        std::cerr << "reckon-gateway fuse: " << (what.rfind("--output", 0) == 0 ? "" : "--output " + output_ + ": ") << what
+                  << "\n";
         return 1;
     }
 

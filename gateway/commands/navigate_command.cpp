@@ -8,6 +8,7 @@
 #include "common/nav/gyro_bias_prior.hpp"
 #include "common/nav/pipelines.hpp"
 #include "gateway/analysis/text_file.hpp"
+#include "gateway/analysis/partial_file.hpp"
 #include "gateway/analysis/track_csv.hpp"
 
 #include <cmath>
@@ -94,22 +95,14 @@ int NavigateCommand::run() {
                              gyro_bias_prior_sigma_rads(calibration));
     const std::vector<NavState> track = navigate_recording(*pipeline, rec.samples);
 
-    const std::filesystem::path final_path(output_);
-    const std::filesystem::path tmp_path = final_path.string() + ".partial";
-    std::FILE* out = std::fopen(tmp_path.c_str(), "wb");
-    if (!out) {
-        std::cerr << "reckon-gateway navigate: --output " << output_ << ": cannot create " << tmp_path.string() << "\n";
-        return 1;
-    }
     try {
-        write_track_csv(out, track);
-        std::fclose(out);
-        std::filesystem::rename(tmp_path, final_path);
+        PartialFile out(output_, "--output");
+        write_track_csv(out.file(), track);
+        out.commit();
     } catch (const std::exception& e) {
-        std::fclose(out);
-        std::error_code ec;
-        std::filesystem::remove(tmp_path, ec);
-        std::cerr << "reckon-gateway navigate: --output " << output_ << ": " << e.what() << "\n";
+        const std::string what = e.what();
+        std::cerr << "reckon-gateway navigate: " << (what.rfind("--output", 0) == 0 ? "" : "--output " + output_ + ": ")
+                  << what << "\n";
         return 1;
     }
     return 0;

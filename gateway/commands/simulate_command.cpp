@@ -1,4 +1,5 @@
 #include "gateway/commands/simulate_command.hpp"
+#include "gateway/analysis/partial_file.hpp"
 
 #include "common/sim/experiments.hpp"
 #include "common/sim/simulated_imu.hpp"
@@ -29,26 +30,14 @@ std::string joined(const std::vector<std::string>& names) {
     return s;
 }
 
-/// One output file: written to `<path>.partial` through a large buffer (std::to_chars, one
+/// One output file: a PartialFile written through a large buffer (std::to_chars, one
 /// fwrite per megabyte: a 1000 Hz run is hundreds of thousands of rows), renamed over `path`
 /// by commit(). Destroyed without commit(), it removes the partial file: a failed run leaves
 /// any previous output as it was, never a half-written file.
 class AtomicOutput {
 public:
-    AtomicOutput(std::filesystem::path path, const char* flag) : path_(std::move(path)), flag_(flag) {
-        tmp_ = path_.string() + ".partial";
-        file_ = std::fopen(tmp_.c_str(), "wb");
-        if (!file_) throw std::runtime_error(std::string(flag_) + " " + path_.string() + ": cannot create " + tmp_.string());
+    AtomicOutput(std::filesystem::path path, const char* flag) : partial_(std::move(path), flag) {
         buffer_.reserve(kFlushAt + 1024);
-    }
-    AtomicOutput(const AtomicOutput&) = delete;
-    AtomicOutput& operator=(const AtomicOutput&) = delete;
-    ~AtomicOutput() {
-        if (file_) std::fclose(file_);
-        if (!committed_) {
-            std::error_code ec;
-            std::filesystem::remove(tmp_, ec);
-        }
     }
 
     void text(std::string_view s) {
@@ -71,15 +60,9 @@ public:
     /// Flushes and closes the partial file (throws naming the flag when the disk refused).
     void close() {
         flush();
-        const bool ok = !failed_ && std::fflush(file_) == 0;
-        const bool closed = std::fclose(file_) == 0;
-        file_ = nullptr;
-        if (!ok || !closed) throw std::runtime_error(std::string(flag_) + " " + path_.string() + ": could not write (disk full?)");
+        partial_.close();
     }
-    void commit() {
-        std::filesystem::rename(tmp_, path_);
-        committed_ = true;
-    }
+    void commit() { partial_.commit(); }
 
 private:
     static constexpr std::size_t kFlushAt = 1 << 20;
@@ -87,15 +70,13 @@ private:
         if (buffer_.size() >= kFlushAt) flush();
     }
     void flush() {
-        if (!buffer_.empty() && std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) failed_ = true;
+        // A short write shows as an error of the stream, which close() reports.
+        if (!buffer_.empty()) std::fwrite(buffer_.data(), 1, buffer_.size(), partial_.file());
         buffer_.clear();
     }
 
-    std::filesystem::path path_, tmp_;
-    const char* flag_;
-    std::FILE* file_ = nullptr;
+    PartialFile partial_;
     std::vector<char> buffer_;
-    bool failed_ = false, committed_ = false;
 };
 
 // Sensor values keep 9 significant digits: enough to give back the exact ADC count of every
