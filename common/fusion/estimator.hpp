@@ -39,6 +39,13 @@ public:
 
     /// Whether this instance uses the magnetometer (MARG) or ignores it (IMU-only variant).
     virtual bool uses_magnetometer() const noexcept = 0;
+
+    /// Turns the estimator's own gyro-bias learning off or back on, for a caller that estimates
+    /// the bias itself (the strapdown pipeline). Returns false when the estimator has none.
+    virtual bool set_gyro_bias_learning(bool learn) noexcept {
+        (void)learn;
+        return false;
+    }
 };
 
 }  // namespace reckon

@@ -73,7 +73,7 @@ void Mahony::update(const ImuSample& s, double dt_s) noexcept {
     }
 
     // Bias dynamics ḃ̂ = -k_I ω_mes (eqs. 32b and 48c), integrated over the step.
-    const double ki_dt = params_.ki_rads2 * dt;
+    const double ki_dt = learn_bias_ ? params_.ki_rads2 * dt : 0.0;
     b_[0] -= ki_dt * ex;
     b_[1] -= ki_dt * ey;
     b_[2] -= ki_dt * ez;

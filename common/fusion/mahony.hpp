@@ -43,6 +43,11 @@ public:
     const MahonyParams& params() const noexcept { return params_; }
     /// The integral term b̂: the filter's estimate of the gyro bias, body frame [rad/s].
     Eigen::Vector3d gyro_bias_rads() const noexcept { return {b_[0], b_[1], b_[2]}; }
+    /// Off: b̂ stays where it is (k_I acts as 0) until turned on again.
+    bool set_gyro_bias_learning(bool learn) noexcept override {
+        learn_bias_ = learn;
+        return true;
+    }
 
 private:
     void initialise_from(const ImuSample& s) noexcept;
@@ -50,6 +55,7 @@ private:
     MahonyParams params_;
     double q_[4] = {1.0, 0.0, 0.0, 0.0};  // w, x, y, z: body -> ENU
     double b_[3] = {0.0, 0.0, 0.0};       // b̂ [rad/s]
+    bool learn_bias_ = true;
     EstimatorFlags flags_{};
 };
 

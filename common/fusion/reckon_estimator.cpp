@@ -79,7 +79,8 @@ ReckonCoefficients ReckonCoefficients::derive(const ReckonParams& p, double dt_s
     return c;
 }
 
-ReckonEstimator::ReckonEstimator(const ReckonParams& p) noexcept : params_(p) {
+ReckonEstimator::ReckonEstimator(const ReckonParams& p) noexcept
+    : params_(p), configured_rest_bias_(p.rest_bias_estimation), configured_motion_bias_(p.motion_bias_estimation) {
     state_.bias.reset(params_.bias_sigma_init_rads);
 }
 

@@ -98,6 +98,12 @@ public:
     EstimatorFlags flags() const noexcept override { return state_.flags; }
     std::string_view name() const noexcept override { return "reckon"; }
     bool uses_magnetometer() const noexcept override { return params_.use_magnetometer; }
+    /// Off: neither rest nor motion bias estimation; the estimate stays where it is.
+    bool set_gyro_bias_learning(bool learn) noexcept override {
+        params_.rest_bias_estimation = learn && configured_rest_bias_;
+        params_.motion_bias_estimation = learn && configured_motion_bias_;
+        return true;
+    }
 
     const ReckonParams& params() const noexcept { return params_; }
     const ReckonState& state() const noexcept { return state_; }
@@ -124,6 +130,7 @@ private:
                          double dt_s, const ReckonCoefficients& c) noexcept;
 
     ReckonParams params_;
+    bool configured_rest_bias_ = true, configured_motion_bias_ = true;  ///< as constructed
     ReckonCoefficients coeffs_;
     ReckonState state_;
 };

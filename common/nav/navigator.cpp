@@ -18,6 +18,11 @@ constexpr std::size_t kMinRestSamplesToWeigh = 10;
 
 Navigator::Navigator(std::unique_ptr<Estimator> estimator, const NavigatorParams& p)
     : estimator_(std::move(estimator)), params_(p), detector_(p.zero_velocity, p.sample_rate_hz) {
+    // This pipeline learns the gyro bias itself (starting rest, stops) and aids the estimator
+    // only at stops. An estimator's own bias integrator, fed only there, would turn the attitude
+    // error carried out of each unaided stretch into a bias (mahony's k_I = 0.3 rad/s^2 makes
+    // 0.4 deg/s of 1 deg in a 1.5 s stop) and apply it to the whole next stretch: off.
+    if (estimator_) estimator_->set_gyro_bias_learning(false);
     const auto delay = static_cast<std::size_t>(std::max(0.0, std::round(p.aiding_delay_s * p.sample_rate_hz)));
     delay_line_.resize(delay + 1);
     if (p.onset_lookback) {

@@ -162,3 +162,21 @@ TEST(ExperimentStudy, RefusesUnknownNamesWithAReason) {
 
 }  // namespace
 }  // namespace reckon
+
+namespace reckon {
+namespace {
+
+TEST(ExperimentStudy, EstimatorsWithTheirOwnBiasIntegratorDoNotRunAwayInStrapdown) {
+    // Aided only at stops, mahony's integral term (k_I = 0.3 rad/s^2) turned the attitude error
+    // of each unaided push into a gyro bias and diverged (46 % on square-28, seed 1); the
+    // pipeline learns the bias itself and turns the estimator's off. Measured after: 1.9 % (mahony), 1.4 % (reckon).
+    StudyOptions o;
+    for (const char* a : {"mahony", "reckon"}) {
+        const ExperimentResult r = run_experiment("square-28", a, o);
+        EXPECT_LT(r.error.displacement_pct, 4.0) << a;
+        EXPECT_LT(r.error.turn_pct, 5.0) << a;
+    }
+}
+
+}  // namespace
+}  // namespace reckon

@@ -24,6 +24,20 @@ TEST(Mahony, IntegralTermEstimatesTheGyroBias) {
     EXPECT_LT(angular_distance_rad(f.orientation(), truth), 0.2 * kDeg);
 }
 
+TEST(Mahony, BiasLearningCanBeTurnedOffAndOnAgain) {
+    std::mt19937 rng(4);
+    const Eigen::Vector3d bias = Eigen::Vector3d(0.5, -0.45, 0.55) * kDeg;
+    const Eigen::Quaterniond truth = from_euler_zyx({20 * kDeg, -30 * kDeg, 140 * kDeg});
+    Mahony f;
+    f.reset(truth);
+    EXPECT_TRUE(f.set_gyro_bias_learning(false));
+    for (int i = 0; i < 100 * 30; ++i) f.update(testing::reading(truth, rng, bias), 0.01);
+    EXPECT_EQ(f.gyro_bias_rads(), Eigen::Vector3d::Zero());  // held, not learnt
+    f.set_gyro_bias_learning(true);
+    for (int i = 0; i < 100 * 120; ++i) f.update(testing::reading(truth, rng, bias), 0.01);
+    EXPECT_LT((f.gyro_bias_rads() - bias).norm(), 0.02 * kDeg);
+}
+
 TEST(Mahony, ImuVariantLearnsTheBiasItCanObserve) {
     // Without a magnetometer only the bias components about horizontal axes are observed while
     // still: a level sensor learns x and y, not z.
