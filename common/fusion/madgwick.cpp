@@ -73,9 +73,16 @@ void Madgwick::update(const ImuSample& s, double dt_s) noexcept {
             // of |m| and of |h_xy| run side by side instead of one after the other.
             const Eigen::Vector3d& m_raw = *s.mag_uT;
             const double inv_m = 1.0 / std::sqrt(m_raw.squaredNorm());
-            const Eigen::Vector3d h_raw = q_ * m_raw;
-            const double bx = std::sqrt(h_raw.x() * h_raw.x() + h_raw.y() * h_raw.y()) * inv_m;  // not std::hypot: 5x slower
-            const double bz = h_raw.z() * inv_m;
+            // h = R(q) m written out (inlined, and its last row shares the products of f_g).
+            const double mx = m_raw.x(), my = m_raw.y(), mz = m_raw.z();
+            const double hx = (1.0 - 2.0 * (q2 * q2 + q3 * q3)) * mx + 2.0 * (q1 * q2 - q0 * q3) * my +
+                              2.0 * (q1 * q3 + q0 * q2) * mz;
+            const double hy = 2.0 * (q1 * q2 + q0 * q3) * mx + (1.0 - 2.0 * (q1 * q1 + q3 * q3)) * my +
+                              2.0 * (q2 * q3 - q0 * q1) * mz;
+            const double hz = 2.0 * (q1 * q3 - q0 * q2) * mx + 2.0 * (q0 * q1 + q2 * q3) * my +
+                              (1.0 - 2.0 * (q1 * q1 + q2 * q2)) * mz;
+            const double bx = std::sqrt(hx * hx + hy * hy) * inv_m;  // not std::hypot: 5x slower
+            const double bz = hz * inv_m;
             const Eigen::Vector3d m = m_raw * inv_m;
             const double fb1 = 2.0 * bx * (0.5 - q2 * q2 - q3 * q3) + 2.0 * bz * (q1 * q3 - q0 * q2) - m.x();
             const double fb2 = 2.0 * bx * (q1 * q2 - q0 * q3) + 2.0 * bz * (q0 * q1 + q2 * q3) - m.y();
