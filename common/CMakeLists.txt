@@ -9,6 +9,7 @@ include(calib/sources.cmake)
 include(eval/sources.cmake)
 include(nav/sources.cmake)
 include(sim/sources.cmake)
+include(wire/sources.cmake)
 
 add_library(reckon_common
   ${RECKON_FUSION_SOURCES}
@@ -31,7 +32,7 @@ add_library(reckon_common
 # Includes are spelled from the repository root ("common/math/quaternion.hpp") so that a reader
 # always knows which layer a header belongs to.
 target_include_directories(reckon_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(reckon_common PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(reckon_common PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto)
 target_compile_features(reckon_common PUBLIC cxx_std_20)
 reckon_set_warnings(reckon_common)
 add_subdirectory(hw)

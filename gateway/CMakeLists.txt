@@ -19,9 +19,11 @@ add_library(reckon_gateway_lib STATIC
   api/static_files.cpp
   api/websocket_session.cpp
   command_book.cpp
+  commands/airtime_command.cpp
   commands/analyze_command.cpp
   commands/calibrate_command.cpp
   commands/fuse_command.cpp
+  commands/keygen_command.cpp
   commands/navigate_command.cpp
   commands/serve_command.cpp
   commands/simulate_command.cpp

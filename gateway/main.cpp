@@ -1,8 +1,10 @@
 // reckon-gateway: receives fixes from the air, stores them and serves the live dashboard; and
 // the offline tools that run the same common/ code over recorded data.
+#include "gateway/commands/airtime_command.hpp"
 #include "gateway/commands/analyze_command.hpp"
 #include "gateway/commands/calibrate_command.hpp"
 #include "gateway/commands/fuse_command.hpp"
+#include "gateway/commands/keygen_command.hpp"
 #include "gateway/commands/navigate_command.hpp"
 #include "gateway/commands/serve_command.hpp"
 #include "gateway/commands/simulate_command.hpp"
@@ -23,6 +25,8 @@ int main(int argc, char** argv) {
     commands.push_back(std::make_unique<reckon::gateway::AnalyzeCommand>(app));
     commands.push_back(std::make_unique<reckon::gateway::SimulateCommand>(app));
     commands.push_back(std::make_unique<reckon::gateway::CalibrateCommand>(app));
+    commands.push_back(std::make_unique<reckon::gateway::AirtimeCommand>(app));
+    commands.push_back(std::make_unique<reckon::gateway::KeygenCommand>(app));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -34,10 +34,12 @@ reckon_set_warnings(reckon_common_tests)
 gtest_discover_tests(reckon_common_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(reckon_gateway_tests
+  gateway/airtime_command_test.cpp
   gateway/analyze_command_test.cpp
   gateway/calibrate_command_test.cpp
   gateway/command_book_test.cpp
   gateway/fuse_command_test.cpp
+  gateway/keygen_command_test.cpp
   gateway/gateway_config_test.cpp
   gateway/navigate_command_test.cpp
   gateway/ingest_test.cpp
@@ -73,6 +75,14 @@ target_link_libraries(reckon_hw_tests PRIVATE reckon_hw GTest::gtest_main)
 target_compile_definitions(reckon_hw_tests PRIVATE RECKON_SHARED_DIR="${RECKON_SHARED_DIR}")
 reckon_set_warnings(reckon_hw_tests)
 gtest_discover_tests(reckon_hw_tests DISCOVERY_TIMEOUT 60)
+
+# The v1 wire format, apart from the big common binary so that it builds in seconds.
+include(wire/tests.cmake)
+add_executable(reckon_wire_tests ${RECKON_WIRE_TEST_SOURCES})
+target_link_libraries(reckon_wire_tests PRIVATE reckon_common GTest::gtest_main)
+reckon_set_warnings(reckon_wire_tests)
+gtest_discover_tests(reckon_wire_tests DISCOVERY_TIMEOUT 60)
+add_subdirectory(fuzz)
 
 add_subdirectory(integration)
 

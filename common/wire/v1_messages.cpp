@@ -1,0 +1,114 @@
+#include "common/wire/v1_messages.hpp"
+
+#include "common/wire/varint.hpp"
+
+#include <stdexcept>
+
+namespace reckon::wire::v1 {
+namespace {
+
+constexpr std::uint64_t kU32Max = 0xFFFFFFFFu;
+
+/// Reads a varint of at most 32 bits into `out`; the error to return otherwise.
+std::error_code read_u32(VarReader& r, std::uint32_t& out) {
+    const auto v = r.varint(5);
+    if (!v) return r.at_end() ? WireError::too_short : WireError::bad_value;
+    if (*v > kU32Max) return WireError::bad_value;
+    out = static_cast<std::uint32_t>(*v);
+    return {};
+}
+
+bool has_argument(CommandCode c) noexcept {
+    return c == CommandCode::set_fix_interval || c == CommandCode::set_estimator;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_status(const StatusReport& s) {
+    if (s.battery_percent && *s.battery_percent > 100) throw std::invalid_argument("status: battery above 100 %");
+    std::vector<std::uint8_t> out;
+    out.push_back(static_cast<std::uint8_t>((s.recording ? 1u : 0u) | (s.battery_percent ? 2u : 0u)));
+    if (s.battery_percent) out.push_back(*s.battery_percent);
+    for (std::uint32_t v : {std::uint32_t{s.track_id}, s.sample_rate_hz, s.fix_interval_10ms, s.estimator_id, s.queue_depth,
+                            s.imu_errors, s.radio_errors, s.storage_errors})
+        put_varint(out, v);
+    return out;
+}
+
+std::error_code decode_status(std::span<const std::uint8_t> payload, StatusReport& out) {
+    VarReader r(payload);
+    StatusReport s;
+    const auto flags = r.u8();
+    if (!flags) return WireError::too_short;
+    if (*flags & ~3u) return WireError::bad_value;
+    s.recording = (*flags & 1) != 0;
+    if (*flags & 2) {
+        const auto b = r.u8();
+        if (!b) return WireError::too_short;
+        if (*b > 100) return WireError::bad_value;
+        s.battery_percent = *b;
+    }
+    std::uint32_t track = 0;
+    if (auto e = read_u32(r, track)) return e;
+    if (track > 0xFFFF) return WireError::bad_value;
+    s.track_id = static_cast<std::uint16_t>(track);
+    for (std::uint32_t* f : {&s.sample_rate_hz, &s.fix_interval_10ms, &s.estimator_id, &s.queue_depth, &s.imu_errors,
+                             &s.radio_errors, &s.storage_errors})
+        if (auto e = read_u32(r, *f)) return e;
+    if (!r.at_end()) return WireError::too_long;
+    out = s;
+    return {};
+}
+
+std::vector<std::uint8_t> encode_command(const NodeCommand& c) {
+    if (c.seq == 0) throw std::invalid_argument("command: sequence number 0 is reserved for \"none\"");
+    if (!has_argument(c.code) && c.argument != 0) throw std::invalid_argument("command: start/stop recording take no argument");
+    if (c.code == CommandCode::set_fix_interval && c.argument == 0) throw std::invalid_argument("command: fix interval 0");
+    std::vector<std::uint8_t> out;
+    put_varint(out, c.seq);
+    out.push_back(static_cast<std::uint8_t>(c.code));
+    if (has_argument(c.code)) put_varint(out, c.argument);
+    return out;
+}
+
+std::error_code decode_command(std::span<const std::uint8_t> payload, NodeCommand& out) {
+    VarReader r(payload);
+    NodeCommand c;
+    if (auto e = read_u32(r, c.seq)) return e;
+    if (c.seq == 0) return WireError::bad_value;
+    const auto code = r.u8();
+    if (!code) return WireError::too_short;
+    if (*code < 1 || *code > 4) return WireError::bad_value;
+    c.code = static_cast<CommandCode>(*code);
+    if (has_argument(c.code)) {
+        if (auto e = read_u32(r, c.argument)) return e;
+        if (c.code == CommandCode::set_fix_interval && c.argument == 0) return WireError::bad_value;
+    }
+    if (!r.at_end()) return WireError::too_long;
+    out = c;
+    return {};
+}
+
+std::vector<std::uint8_t> encode_ack(const CommandAck& a) {
+    if (a.seq == 0) throw std::invalid_argument("ack: sequence number 0 is reserved for \"none\"");
+    std::vector<std::uint8_t> out;
+    put_varint(out, a.seq);
+    out.push_back(static_cast<std::uint8_t>(a.result));
+    return out;
+}
+
+std::error_code decode_ack(std::span<const std::uint8_t> payload, CommandAck& out) {
+    VarReader r(payload);
+    CommandAck a;
+    if (auto e = read_u32(r, a.seq)) return e;
+    if (a.seq == 0) return WireError::bad_value;
+    const auto res = r.u8();
+    if (!res) return WireError::too_short;
+    if (*res > 1) return WireError::bad_value;
+    a.result = static_cast<AckResult>(*res);
+    if (!r.at_end()) return WireError::too_long;
+    out = a;
+    return {};
+}
+
+}  // namespace reckon::wire::v1

@@ -1,0 +1,102 @@
+#include "common/wire/v1_verifier.hpp"
+
+#include <openssl/crypto.h>
+
+namespace reckon::wire::v1 {
+namespace {
+
+bool mic_matches(const NodeKeyState& k, const Envelope& env, Direction dir, std::uint32_t counter) {
+    const auto mic = compute_mic(k.key, dir, env.node_id, counter, env.signed_bytes);
+    // Constant time, so that timing does not reveal how many MIC bytes an attacker got right.
+    return CRYPTO_memcmp(mic.data(), env.mic.data(), kMicSize) == 0;
+}
+
+std::error_code decode_payload(FrameType t, std::span<const std::uint8_t> bytes, Payload& out) {
+    switch (t) {
+        case FrameType::position_batch: {
+            PositionBatch b;
+            if (auto e = decode_position_batch(bytes, b)) return e;
+            out = std::move(b);
+            return {};
+        }
+        case FrameType::status: {
+            StatusReport s;
+            if (auto e = decode_status(bytes, s)) return e;
+            out = s;
+            return {};
+        }
+        case FrameType::command: {
+            NodeCommand c;
+            if (auto e = decode_command(bytes, c)) return e;
+            out = c;
+            return {};
+        }
+        case FrameType::command_ack: {
+            CommandAck a;
+            if (auto e = decode_ack(bytes, a)) return e;
+            out = a;
+            return {};
+        }
+    }
+    return WireError::bad_type;
+}
+
+}  // namespace
+
+std::string_view reason_name(RejectReason r) noexcept {
+    switch (r) {
+        case RejectReason::malformed: return "malformed";
+        case RejectReason::unknown_node: return "unknown_node";
+        case RejectReason::mic: return "mic";
+        case RejectReason::replay: return "replay";
+    }
+    return "malformed";
+}
+
+Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, KeyTable& table) {
+    Verdict v;
+    Envelope env;
+    if (auto e = open_envelope(frame, env)) {
+        v.wire_error = e;
+        return v;
+    }
+    v.type = env.type;
+    v.node_id = env.node_id;
+    if (direction_of(env.type) != expected) {
+        v.wire_error = WireError::bad_type;
+        return v;
+    }
+    const auto it = table.find(env.node_id);
+    if (it == table.end()) {
+        v.reason = RejectReason::unknown_node;
+        return v;
+    }
+    NodeKeyState& node = it->second;
+    const auto counter = reconstruct_counter(node.last_counter, env.counter_low);
+    if (!counter || !mic_matches(node, env, expected, *counter)) {
+        // The same low bits one step back in the counter space: if the MIC holds there, the
+        // frame is authentic but old.
+        if (node.last_counter) {
+            std::int64_t old = (std::int64_t{*node.last_counter} & 0xFFFF0000) | env.counter_low;
+            if (old > *node.last_counter) old -= 0x10000;
+            if (old >= 0 && mic_matches(node, env, expected, static_cast<std::uint32_t>(old))) {
+                v.reason = RejectReason::replay;
+                v.counter = static_cast<std::uint32_t>(old);
+                return v;
+            }
+        }
+        v.reason = RejectReason::mic;
+        return v;
+    }
+    v.counter = *counter;
+    if (auto e = decode_payload(env.type, env.payload, v.payload)) {
+        v.wire_error = e;
+        v.reason = RejectReason::malformed;
+        return v;
+    }
+    v.accepted = true;
+    node.last_counter = *counter;
+    return v;
+}
+
+}  // namespace reckon::wire::v1

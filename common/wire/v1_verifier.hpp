@@ -1,0 +1,57 @@
+#pragma once
+// The receiving side of v1, pure: given the frame bytes and the per-node key table (the keys and
+// the last accepted counter of each node), accept the frame or say why not. The counters are the
+// caller's state to persist; this code does no I/O and keeps nothing between calls.
+#include "common/wire/aes_cmac.hpp"
+#include "common/wire/v1_frame.hpp"
+#include "common/wire/v1_messages.hpp"
+#include "common/wire/v1_position.hpp"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <system_error>
+#include <variant>
+
+namespace reckon::wire::v1 {
+
+struct NodeKeyState {
+    AesKey key{};
+    /// The highest counter accepted from this node in the verified direction (uplinks at the
+    /// gateway, downlinks at the node); empty before the first frame.
+    std::optional<std::uint32_t> last_counter;
+};
+
+using KeyTable = std::map<std::uint16_t, NodeKeyState>;
+
+enum class RejectReason {
+    malformed,     ///< not a v1 frame of the expected direction, or a payload that does not decode
+    unknown_node,  ///< no key for the node id
+    mic,           ///< the MIC does not match: corrupted, forged, or a key mismatch
+    replay,        ///< an authentic frame whose counter is at or below the last accepted one
+};
+
+std::string_view reason_name(RejectReason r) noexcept;  ///< "malformed", "unknown_node", "mic", "replay"
+
+using Payload = std::variant<PositionBatch, StatusReport, NodeCommand, CommandAck>;
+
+struct Verdict {
+    bool accepted = false;
+    RejectReason reason = RejectReason::malformed;  ///< meaningful when !accepted
+    std::error_code wire_error;                     ///< the decoder's error for malformed frames
+    FrameType type = FrameType::position_batch;
+    std::uint16_t node_id = 0;                      ///< 0 when the frame did not parse
+    std::uint32_t counter = 0;                      ///< the reconstructed full counter
+    Payload payload;                                ///< the decoded payload when accepted
+};
+
+/// Checks, in this order: envelope and direction (malformed), key (unknown_node), MIC under the
+/// reconstructed counter (mic; unless the MIC matches a counter at or below the last accepted
+/// one: replay), payload (malformed). On acceptance, and only then, sets the node's
+/// last_counter in `table` to the frame's counter: the caller persists it before acting on the
+/// frame.
+Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, KeyTable& table);
+
+}  // namespace reckon::wire::v1

@@ -1,0 +1,156 @@
+// The pure v1 verifier: accepts authentic frames in counter order, and names the reason for
+// every other frame (every single-bit flip, every truncation, replays, unknown nodes).
+#include "common/wire/v1_verifier.hpp"
+
+#include "wire_test_util.hpp"
+
+#include <gtest/gtest.h>
+
+namespace reckon::wire::v1 {
+namespace {
+
+using testing::test_key;
+
+std::vector<std::uint8_t> status_frame(std::uint32_t counter, std::uint16_t node = 7, AesKey key = test_key()) {
+    StatusReport s;
+    s.sample_rate_hz = 100;
+    s.queue_depth = counter % 100;
+    return seal_frame(FrameType::status, node, counter, encode_status(s), key);
+}
+
+std::vector<std::uint8_t> batch_frame(std::uint32_t counter) {
+    PositionBatch b;
+    b.track_id = 2;
+    for (std::uint32_t k = 0; k < 5; ++k) b.fixes.push_back({1000 + 100 * k, static_cast<std::int32_t>(140 * k), 5, 0, 64, k == 4});
+    return seal_frame(FrameType::position_batch, 7, counter, encode_position_batch(b), test_key());
+}
+
+KeyTable table_with_node7(std::optional<std::uint32_t> last = std::nullopt) {
+    KeyTable t;
+    t[7] = {test_key(), last};
+    return t;
+}
+
+TEST(WireV1Verifier, AcceptsAndAdvancesTheCounter) {
+    KeyTable t = table_with_node7();
+    const Verdict v = verify_frame(batch_frame(0), Direction::uplink, t);
+    ASSERT_TRUE(v.accepted);
+    EXPECT_EQ(v.node_id, 7);
+    EXPECT_EQ(v.counter, 0u);
+    EXPECT_EQ(t[7].last_counter, 0u);
+    const auto& b = std::get<PositionBatch>(v.payload);
+    EXPECT_EQ(b.fixes.size(), 5u);
+    EXPECT_TRUE(b.fixes[4].stationary);
+    EXPECT_TRUE(verify_frame(status_frame(5), Direction::uplink, t).accepted);  // lost frames 1..4 are fine
+    EXPECT_EQ(t[7].last_counter, 5u);
+}
+
+TEST(WireV1Verifier, RejectsReplays) {
+    KeyTable t = table_with_node7();
+    const auto f3 = status_frame(3), f2 = status_frame(2);
+    ASSERT_TRUE(verify_frame(f3, Direction::uplink, t).accepted);
+    const Verdict again = verify_frame(f3, Direction::uplink, t);
+    EXPECT_FALSE(again.accepted);
+    EXPECT_EQ(again.reason, RejectReason::replay);
+    EXPECT_EQ(again.counter, 3u);
+    const Verdict older = verify_frame(f2, Direction::uplink, t);
+    EXPECT_EQ(older.reason, RejectReason::replay);
+    EXPECT_EQ(t[7].last_counter, 3u);  // unchanged
+    EXPECT_EQ(reason_name(older.reason), "replay");
+}
+
+TEST(WireV1Verifier, FollowsTheCounterAcrossThe16BitWrap) {
+    KeyTable t = table_with_node7(0xFFFEu);
+    ASSERT_TRUE(verify_frame(status_frame(0xFFFF), Direction::uplink, t).accepted);
+    const Verdict v = verify_frame(status_frame(0x10000), Direction::uplink, t);  // low bits 0000 on air
+    ASSERT_TRUE(v.accepted);
+    EXPECT_EQ(v.counter, 0x10000u);
+    EXPECT_EQ(verify_frame(status_frame(0xFFFF), Direction::uplink, t).reason, RejectReason::replay);
+    // A frame from the previous round that was never accepted is still old: its MIC holds only
+    // for a counter below the last accepted one.
+    EXPECT_EQ(verify_frame(status_frame(0xFFF0), Direction::uplink, t).reason, RejectReason::replay);
+    EXPECT_TRUE(verify_frame(status_frame(0x1FFFF), Direction::uplink, t).accepted);  // 65535 frames lost
+}
+
+TEST(WireV1Verifier, CounterPersistedAsStateSurvivesARestart) {
+    KeyTable before = table_with_node7();
+    for (std::uint32_t c = 0; c < 4; ++c) ASSERT_TRUE(verify_frame(status_frame(c), Direction::uplink, before).accepted);
+    // A restarted gateway loaded with the persisted counter refuses the old frames.
+    KeyTable after = table_with_node7(before[7].last_counter);
+    EXPECT_EQ(verify_frame(status_frame(3), Direction::uplink, after).reason, RejectReason::replay);
+    EXPECT_TRUE(verify_frame(status_frame(4), Direction::uplink, after).accepted);
+}
+
+TEST(WireV1Verifier, EverySingleBitFlipIsRejected) {
+    for (const auto& frame : {batch_frame(0x12345), status_frame(0x12345)}) {
+        for (std::size_t bit = 0; bit < frame.size() * 8; ++bit) {
+            KeyTable t = table_with_node7(0x12000u);
+            t[6] = {test_key(), std::nullopt};  // a flip of the id's low bit lands on another known node
+            auto bad = frame;
+            bad[bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
+            const Verdict v = verify_frame(bad, Direction::uplink, t);
+            EXPECT_FALSE(v.accepted) << "bit " << bit;
+            if (bit / 8 >= 4) {
+                EXPECT_EQ(v.reason, RejectReason::mic) << "bit " << bit;  // payload and MIC
+            }
+            EXPECT_EQ(t[7].last_counter, 0x12000u);
+            EXPECT_FALSE(t[6].last_counter);
+        }
+    }
+}
+
+TEST(WireV1Verifier, EveryTruncationIsRejected) {
+    const auto frame = batch_frame(9);
+    for (std::size_t n = 0; n < frame.size(); ++n) {
+        KeyTable t = table_with_node7();
+        const Verdict v = verify_frame(std::span<const std::uint8_t>(frame.data(), n), Direction::uplink, t);
+        EXPECT_FALSE(v.accepted) << n;
+        EXPECT_TRUE(v.reason == RejectReason::malformed || v.reason == RejectReason::mic) << n;
+        if (n < 8) {
+            EXPECT_EQ(v.reason, RejectReason::malformed) << n;
+        }
+    }
+}
+
+TEST(WireV1Verifier, UnknownNodeWrongKeyAndWrongDirection) {
+    KeyTable t = table_with_node7();
+    EXPECT_EQ(verify_frame(status_frame(1, 8), Direction::uplink, t).reason, RejectReason::unknown_node);
+    AesKey other = test_key();
+    other[0] ^= 0x80;
+    EXPECT_EQ(verify_frame(status_frame(1, 7, other), Direction::uplink, t).reason, RejectReason::mic);
+    // A downlink command played back at the gateway as if it were an uplink.
+    const auto cmd = seal_frame(FrameType::command, 7, 1, encode_command({1, CommandCode::start_recording, 0}), test_key());
+    const Verdict v = verify_frame(cmd, Direction::uplink, t);
+    EXPECT_EQ(v.reason, RejectReason::malformed);
+    EXPECT_EQ(v.wire_error, WireError::bad_type);
+    std::vector<std::uint8_t> v0_fix(44, 0);
+    v0_fix[0] = 0x01;
+    EXPECT_EQ(verify_frame(v0_fix, Direction::uplink, t).wire_error, WireError::bad_version);
+    EXPECT_FALSE(t[7].last_counter);
+}
+
+TEST(WireV1Verifier, NodeVerifiesDownlinkCommands) {
+    KeyTable node_side;
+    node_side[7] = {test_key(), 10u};
+    const auto cmd = seal_frame(FrameType::command, 7, 11, encode_command({4, CommandCode::set_estimator, 2}), test_key());
+    const Verdict v = verify_frame(cmd, Direction::downlink, node_side);
+    ASSERT_TRUE(v.accepted);
+    EXPECT_EQ(std::get<NodeCommand>(v.payload), (NodeCommand{4, CommandCode::set_estimator, 2}));
+    EXPECT_EQ(verify_frame(cmd, Direction::downlink, node_side).reason, RejectReason::replay);
+    // Same counter and bytes but computed for the other direction: the MIC differs.
+    EXPECT_NE(compute_mic(test_key(), Direction::uplink, 7, 11, std::span(cmd).first(cmd.size() - 4)),
+              compute_mic(test_key(), Direction::downlink, 7, 11, std::span(cmd).first(cmd.size() - 4)));
+}
+
+TEST(WireV1Verifier, AuthenticButMalformedPayloadDoesNotAdvance) {
+    KeyTable t = table_with_node7();
+    const std::vector<std::uint8_t> junk{0x07};  // a status payload cut after its flags
+    const auto frame = seal_frame(FrameType::status, 7, 1, junk, test_key());
+    const Verdict v = verify_frame(frame, Direction::uplink, t);
+    EXPECT_EQ(v.reason, RejectReason::malformed);
+    EXPECT_TRUE(v.wire_error);
+    EXPECT_FALSE(t[7].last_counter);
+}
+
+}  // namespace
+}  // namespace reckon::wire::v1
