@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libboost-dev libboost-system-dev nlohmann-json3-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libgpiod-dev libssl-dev libcli11-dev
   chromium curl sqlite3
+  clang libclang-rt-14-dev
 )
 # Node.js and npm drive the browser test; keep an installed Node (it may be newer than Debian's).
 command -v node >/dev/null 2>&1 || packages+=(nodejs)
