@@ -111,7 +111,12 @@ void Madgwick::update(const ImuSample& s, double dt_s) noexcept {
     const double n0 = q0 + qd0 * dt, n1 = q1 + qd1 * dt, n2 = q2 + qd2 * dt, n3 = q3 + qd3 * dt;
     const double norm2 = n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3;
     if (norm2 > 0.0 && std::isfinite(norm2)) {
-        const double inv = 1.0 / std::sqrt(norm2);
+        // A step at a usual rate leaves |n|^2 = 1 + e with |e| << 1e-3, where the series
+        // 1 - e/2 + 3e^2/8 of 1/sqrt(1 + e) is exact to 5e^3/16 < 3e-10 and takes the last square
+        // root and division off the critical path (a tenth of the update); the error does not
+        // build up, as every step corrects the norm again. Larger steps take the exact path.
+        const double e = norm2 - 1.0;
+        const double inv = std::abs(e) < 1e-3 ? 1.0 - e * (0.5 - 0.375 * e) : 1.0 / std::sqrt(norm2);
         q_ = Eigen::Quaterniond(n0 * inv, n1 * inv, n2 * inv, n3 * inv);
     }
 }
