@@ -1,4 +1,5 @@
 #include "gateway/commands/analyze_command.hpp"
+#include "gateway/commands/flag_text.hpp"
 
 #include "common/calib/calibration_error.hpp"
 #include "common/calib/calibration_json.hpp"
@@ -36,20 +37,6 @@
 
 namespace reckon::gateway {
 namespace {
-
-template <typename T>
-std::optional<T> parse_number(const std::string& text) {
-    T v{};
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (text.empty() || ec != std::errc{} || end != text.data() + text.size()) return std::nullopt;
-    return v;
-}
-
-std::string joined(const std::vector<std::string>& names) {
-    std::string s;
-    for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-    return s;
-}
 
 std::vector<std::string> registry_names() {
     std::vector<std::string> names;

@@ -1,4 +1,5 @@
 #include "gateway/commands/simulate_command.hpp"
+#include "gateway/commands/flag_text.hpp"
 #include "gateway/analysis/partial_file.hpp"
 
 #include "common/sim/experiments.hpp"
@@ -15,20 +16,6 @@
 
 namespace reckon::gateway {
 namespace {
-
-template <typename T>
-std::optional<T> parse_number(const std::string& text) {
-    T v{};
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (text.empty() || ec != std::errc{} || end != text.data() + text.size()) return std::nullopt;
-    return v;
-}
-
-std::string joined(const std::vector<std::string>& names) {
-    std::string s;
-    for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-    return s;
-}
 
 /// One output file: a PartialFile written through a large buffer (std::to_chars, one
 /// fwrite per megabyte: a 1000 Hz run is hundreds of thousands of rows), renamed over `path`
