@@ -49,14 +49,10 @@ void GatewayApp::start() {
         throw std::runtime_error("--http " + to_string(config_.http) + ": " + e.what());
     }
     hw::LoraRadioSetup setup;
-    setup.lora = config_.lora;
     if (config_.radio == "sx127x") {
-        setup.kind = hw::LoraRadioSetup::Kind::sx127x;
-        setup.spi = config_.spi;
-        setup.gpiochip = config_.gpiochip;
-        setup.reset_line = config_.radio_reset;
-        setup.dio0_line = config_.radio_dio0;
+        setup = hw::sx127x_radio_setup(config_.lora, config_.spi, config_.gpiochip, config_.radio_reset, config_.radio_dio0);
     } else {
+        setup.lora = config_.lora;
         setup.air_address = config_.air.host == "localhost" ? "127.0.0.1" : config_.air.host;
         setup.air_port = config_.air.port;
     }

@@ -207,12 +207,11 @@ int main(int argc, char** argv) {
             reckon::node::ProbeOptions o;
             o.imu = imu_setup(c);
             o.imu.fast = true;  // an emulated IMU answers at once
-            o.radio.kind = c.radio == "sx127x" ? reckon::hw::LoraRadioSetup::Kind::sx127x : reckon::hw::LoraRadioSetup::Kind::emulated;
-            o.radio.lora = c.lora;
-            o.radio.spi = c.spi;
-            o.radio.gpiochip = c.gpiochip;
-            o.radio.reset_line = c.radio_reset;
-            o.radio.dio0_line = c.radio_dio0;
+            if (c.radio == "sx127x") {
+                o.radio = reckon::hw::sx127x_radio_setup(c.lora, c.spi, c.gpiochip, c.radio_reset, c.radio_dio0);
+            } else {
+                o.radio.lora = c.lora;  // an emulated radio on a free port, with nobody in range
+            }
             return reckon::node::run_probe(o, std::cout, std::cerr);
         }
         if (calibrate->parsed()) {

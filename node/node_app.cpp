@@ -57,16 +57,9 @@ std::unique_ptr<NavPipeline> make_node_pipeline(const NodeConfig& c, const Calib
 }
 
 hw::LoraRadioSetup radio_setup(const NodeConfig& c, asio::io_context& io) {
+    if (c.radio == "sx127x") return hw::sx127x_radio_setup(c.lora, c.spi, c.gpiochip, c.radio_reset, c.radio_dio0);
     hw::LoraRadioSetup r;
     r.lora = c.lora;
-    if (c.radio == "sx127x") {
-        r.kind = hw::LoraRadioSetup::Kind::sx127x;
-        r.spi = c.spi;
-        r.gpiochip = c.gpiochip;
-        r.reset_line = c.radio_reset;
-        r.dio0_line = c.radio_dio0;
-        return r;
-    }
     // The emulated radio binds any free port and has its gateway in range from the start.
     asio::ip::udp::resolver resolver(io);
     boost::system::error_code ec;
@@ -79,11 +72,7 @@ hw::LoraRadioSetup radio_setup(const NodeConfig& c, asio::io_context& io) {
 // The class A receive window: long enough for the gateway to hear the uplink, decide and put a
 // command frame on air (its time on air plus a margin for two hops through the operating system).
 std::chrono::milliseconds receive_window(const LoraSettings& s) {
-    LoraModulation mod;
-    mod.spreading_factor = s.spreading_factor;
-    mod.bandwidth_hz = s.bandwidth_hz;
-    mod.coding_rate_denominator = s.coding_rate_denominator;
-    const double air_s = time_on_air_s(mod, wire::kCommandFrameSize);
+    const double air_s = time_on_air_s(hw::modulation_of(hw::lora_config_from(s)), wire::kCommandFrameSize);
     return std::chrono::milliseconds(static_cast<long>(std::ceil((1.5 * air_s + 0.08) * 1000.0)));
 }
 
@@ -138,6 +127,9 @@ void NodeApp::sensor_loop() {
     // The driver paces this loop: each read waits for the chip's data ready. After a failure
     // (a NACK comes back at once) wait a sample period, so a dead bus does not spin a core.
     const auto period = std::chrono::duration<double>(1.0 / config_.rate_hz);
+    // The driver's counters reach /api/status twice a second, whatever the rate: building their
+    // snapshot is not work for every sample.
+    const auto status_every = static_cast<std::uint64_t>(std::max(1.0, config_.rate_hz / 2.0));
     std::uint64_t n = 0;
     while (!sensor_stop_) {
         ImuSample s;
@@ -149,8 +141,7 @@ void NodeApp::sensor_loop() {
             std::this_thread::sleep_for(period);
             continue;
         }
-        // The driver's counters reach /api/status a few times a second, without a lock.
-        if (++n % 8 == 0) {
+        if (++n % status_every == 0) {
             asio::post(io_, [this, s, st = imu_->status()] {
                 imu_status_ = st;
                 on_sample(s);

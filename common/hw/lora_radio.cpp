@@ -24,6 +24,18 @@ LoraConfig lora_config_from(const LoraSettings& s) {
     return c;
 }
 
+LoraRadioSetup sx127x_radio_setup(const LoraSettings& lora, const std::string& spi, const std::string& gpiochip,
+                                  int reset_line, int dio0_line) {
+    LoraRadioSetup r;
+    r.kind = LoraRadioSetup::Kind::sx127x;
+    r.lora = lora;
+    r.spi = spi;
+    r.gpiochip = gpiochip;
+    r.reset_line = reset_line;
+    r.dio0_line = dio0_line;
+    return r;
+}
+
 namespace {
 
 std::string channel_text(const LoraSettings& s) {

@@ -69,6 +69,10 @@ private:
     std::string description_;
 };
 
+/// The setup of a real SX127x on `spi`, its RESET and DIO0 lines at these offsets on `gpiochip`.
+LoraRadioSetup sx127x_radio_setup(const LoraSettings& lora, const std::string& spi, const std::string& gpiochip,
+                                  int reset_line, int dio0_line);
+
 /// The driver's configuration for the agreed settings (PA_BOOST, explicit header, CRC on).
 LoraConfig lora_config_from(const LoraSettings& s);
 

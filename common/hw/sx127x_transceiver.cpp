@@ -6,8 +6,7 @@
 
 namespace reckon::hw {
 
-std::error_code Sx127xTransceiver::transmit(std::span<const std::uint8_t> payload) {
-    const LoraConfig& c = radio_.config();
+LoraModulation modulation_of(const LoraConfig& c) noexcept {
     LoraModulation mod;
     mod.spreading_factor = c.spreading_factor;
     mod.bandwidth_hz = c.bandwidth_hz;
@@ -16,9 +15,13 @@ std::error_code Sx127xTransceiver::transmit(std::span<const std::uint8_t> payloa
     mod.explicit_header = c.explicit_header;
     mod.crc_on = c.crc_on;
     mod.low_data_rate_optimize = c.low_data_rate_optimize;
+    return mod;
+}
+
+std::error_code Sx127xTransceiver::transmit(std::span<const std::uint8_t> payload) {
     double air_s = 0.0;
     try {
-        air_s = time_on_air_s(mod, payload.size());
+        air_s = time_on_air_s(modulation_of(radio_.config()), payload.size());
     } catch (const std::invalid_argument&) {
         return make_error_code(Errc::bad_argument);
     }

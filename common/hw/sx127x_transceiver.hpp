@@ -6,6 +6,9 @@
 
 namespace reckon::hw {
 
+/// The time-on-air parameters of a radio configuration.
+LoraModulation modulation_of(const LoraConfig& c) noexcept;
+
 /// The SX127x driver as a LoraTransceiver, for LoraLink. A transmission may take its time on
 /// air plus a margin before it counts as failed (Errc::timeout).
 class Sx127xTransceiver final : public LoraTransceiver {
