@@ -9,7 +9,7 @@
 namespace reckon::wire::v1 {
 
 Direction direction_of(FrameType t) noexcept {
-    return t == FrameType::command ? Direction::downlink : Direction::uplink;
+    return t == FrameType::command || t == FrameType::receipt ? Direction::downlink : Direction::uplink;
 }
 
 std::array<std::uint8_t, 16> mic_block_b0(Direction dir, std::uint16_t node_id, std::uint32_t counter,
@@ -58,7 +58,7 @@ std::error_code open_envelope(std::span<const std::uint8_t> frame, Envelope& out
     if (frame.empty()) return WireError::too_short;
     if ((frame[0] >> 5) != kVersion) return WireError::bad_version;
     const std::uint8_t type = frame[0] & 0x1F;
-    if (type < 1 || type > 4) return WireError::bad_type;
+    if (type < 1 || type > 5) return WireError::bad_type;
     if (frame.size() > kMaxFrameSize) return WireError::too_long;
     if (frame.size() < 1 + 1 + 2 + kMicSize) return WireError::too_short;
     const auto body = frame.first(frame.size() - kMicSize);

@@ -24,6 +24,7 @@ enum class FrameType : std::uint8_t {
     status = 2,          ///< uplink: battery, rates, estimator, recording, errors, queue
     command = 3,         ///< downlink: one command for one node
     command_ack = 4,     ///< uplink: the node carried out (or refused) a command
+    receipt = 5,         ///< downlink: which of the node's recent uplink frames the gateway accepted
 };
 
 /// Frames of each direction are counted and authenticated separately (B0 byte 2), so that a

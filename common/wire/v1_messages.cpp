@@ -111,4 +111,35 @@ std::error_code decode_ack(std::span<const std::uint8_t> payload, CommandAck& ou
     return {};
 }
 
+bool Receipt::shows(std::uint32_t newest_counter, std::uint32_t counter) const noexcept {
+    if (counter == newest_counter) return true;
+    if (counter > newest_counter || newest_counter - counter > 32) return false;
+    return (earlier >> (newest_counter - counter - 1)) & 1u;
+}
+
+std::optional<std::uint32_t> receipt_newest_counter(std::uint32_t highest_sent, std::uint16_t low) noexcept {
+    std::int64_t c = (std::int64_t{highest_sent} & 0xFFFF0000) | low;
+    if (c > highest_sent) c -= 0x10000;
+    if (c < 0) return std::nullopt;
+    return static_cast<std::uint32_t>(c);
+}
+
+std::vector<std::uint8_t> encode_receipt(const Receipt& r) {
+    std::vector<std::uint8_t> out;
+    out.push_back(static_cast<std::uint8_t>(r.newest_counter_low));
+    out.push_back(static_cast<std::uint8_t>(r.newest_counter_low >> 8));
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(r.earlier >> (8 * i)));
+    return out;
+}
+
+std::error_code decode_receipt(std::span<const std::uint8_t> payload, Receipt& out) {
+    if (payload.size() < 6) return WireError::too_short;
+    if (payload.size() > 6) return WireError::too_long;
+    Receipt r;
+    r.newest_counter_low = static_cast<std::uint16_t>(payload[0] | (payload[1] << 8));
+    for (int i = 0; i < 4; ++i) r.earlier |= std::uint32_t{payload[2 + i]} << (8 * i);
+    out = r;
+    return {};
+}
+
 }  // namespace reckon::wire::v1

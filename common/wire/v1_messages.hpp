@@ -50,6 +50,23 @@ struct CommandAck {
     bool operator==(const CommandAck&) const = default;
 };
 
+/// The gateway's answer to a status frame or a command ack (and the node's only evidence that its
+/// position batches arrive): the newest uplink counter it accepted from the node and which of the
+/// 32 counters before it it accepted too. The node re-sends the fixes of every frame a receipt
+/// shows missing (store-and-forward), so a receipt is what makes delivery complete.
+struct Receipt {
+    std::uint16_t newest_counter_low = 0;  ///< low 16 bits of the newest accepted uplink counter
+    std::uint32_t earlier = 0;             ///< bit i: counter newest - 1 - i was accepted (i = 0..31)
+    bool operator==(const Receipt&) const = default;
+
+    /// Whether the receipt shows `counter` accepted, given the full newest counter it names.
+    bool shows(std::uint32_t newest_counter, std::uint32_t counter) const noexcept;
+};
+
+/// The full counter a receipt's `newest_counter_low` names: the largest value <= `highest_sent`
+/// (the node's newest uplink counter) with those low bits; std::nullopt if there is none.
+std::optional<std::uint32_t> receipt_newest_counter(std::uint32_t highest_sent, std::uint16_t low) noexcept;
+
 std::vector<std::uint8_t> encode_status(const StatusReport& s);
 std::error_code decode_status(std::span<const std::uint8_t> payload, StatusReport& out);
 
@@ -59,5 +76,9 @@ std::error_code decode_command(std::span<const std::uint8_t> payload, NodeComman
 
 std::vector<std::uint8_t> encode_ack(const CommandAck& a);
 std::error_code decode_ack(std::span<const std::uint8_t> payload, CommandAck& out);
+
+/// 6 bytes: the counter's low bits, u16 LE, then the bitmap, u32 LE.
+std::vector<std::uint8_t> encode_receipt(const Receipt& r);
+std::error_code decode_receipt(std::span<const std::uint8_t> payload, Receipt& out);
 
 }  // namespace reckon::wire::v1

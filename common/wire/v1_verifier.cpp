@@ -37,6 +37,12 @@ std::error_code decode_payload(FrameType t, std::span<const std::uint8_t> bytes,
             out = a;
             return {};
         }
+        case FrameType::receipt: {
+            Receipt r;
+            if (auto e = decode_receipt(bytes, r)) return e;
+            out = r;
+            return {};
+        }
     }
     return WireError::bad_type;
 }
@@ -72,7 +78,20 @@ Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, Ke
         return v;
     }
     NodeKeyState& node = it->second;
-    const auto counter = reconstruct_counter(node.last_counter, env.counter_low);
+    std::optional<std::uint32_t> counter = reconstruct_counter(node.last_counter, env.counter_low);
+    if (!node.last_counter) {
+        // First contact (a new gateway database, or a node that has sent before): the node's
+        // counter may be past 65535, so try each high half up to kFirstContactRounds rounds.
+        counter.reset();
+        for (std::uint32_t round = 0; round < kFirstContactRounds && !counter; ++round) {
+            const std::uint32_t c = (round << 16) | env.counter_low;
+            if (mic_matches(node, env, expected, c)) counter = c;
+        }
+        if (!counter) {
+            v.reason = RejectReason::mic;
+            return v;
+        }
+    }
     if (!counter || !mic_matches(node, env, expected, *counter)) {
         // The same low bits one step back in the counter space: if the MIC holds there, the
         // frame is authentic but old.

@@ -35,7 +35,7 @@ enum class RejectReason {
 
 std::string_view reason_name(RejectReason r) noexcept;  ///< "malformed", "unknown_node", "mic", "replay"
 
-using Payload = std::variant<PositionBatch, StatusReport, NodeCommand, CommandAck>;
+using Payload = std::variant<PositionBatch, StatusReport, NodeCommand, CommandAck, Receipt>;
 
 struct Verdict {
     bool accepted = false;
@@ -47,8 +47,14 @@ struct Verdict {
     Payload payload;                                ///< the decoded payload when accepted
 };
 
+/// How many 65536-frame rounds of the counter a first contact searches: a node that has sent up
+/// to 16.7 million frames (194 days at one a second) is recognised by a gateway that has never
+/// heard it. The price is that a forged first frame has 256 chances in 2^32 instead of one.
+inline constexpr std::uint32_t kFirstContactRounds = 256;
+
 /// Checks, in this order: envelope and direction (malformed), key (unknown_node), MIC under the
-/// reconstructed counter (mic; unless the MIC matches a counter at or below the last accepted
+/// reconstructed counter (on first contact: the first of kFirstContactRounds rounds whose MIC
+/// matches) (mic; unless the MIC matches a counter at or below the last accepted
 /// one: replay), payload (malformed). On acceptance, and only then, sets the node's
 /// last_counter in `table` to the frame's counter: the caller persists it before acting on the
 /// frame.

@@ -37,6 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     round_trip<StatusReport>(bytes, decode_status, encode_status);
     round_trip<NodeCommand>(bytes, decode_command, encode_command);
     round_trip<CommandAck>(bytes, decode_ack, encode_ack);
+    round_trip<Receipt>(bytes, decode_receipt, encode_receipt);
     // The whole receive path, with the node ids 1..3 known.
     KeyTable table;
     for (std::uint16_t id = 1; id <= 3; ++id) table[id] = {AesKey{static_cast<std::uint8_t>(id)}, std::nullopt};

@@ -140,7 +140,7 @@ TEST(WireV1Envelope, RefusesOtherVersionsTypesAndIds) {
     v0[0] = 0x01;  // a v0 fix header
     EXPECT_EQ(open_envelope(v0, env), WireError::bad_version);
     auto bad_type = frame;
-    bad_type[0] = 0x25;
+    bad_type[0] = 0x26;  // type 6: none yet
     EXPECT_EQ(open_envelope(bad_type, env), WireError::bad_type);
     auto id0 = frame;
     id0[1] = 0;
@@ -194,6 +194,7 @@ TEST(WireV1RoundTrip, EveryTruncationIsRefused) {
         seal_frame(FrameType::status, 7, 1, encode_status(status()), test_key()),
         seal_frame(FrameType::command, 7, 1, encode_command({5, CommandCode::set_estimator, 2}), test_key()),
         seal_frame(FrameType::command_ack, 7, 1, encode_ack({5, AckResult::done}), test_key()),
+        seal_frame(FrameType::receipt, 7, 1, encode_receipt({9, 0xFFu}), test_key()),
     };
     for (const auto& f : frames) {
         for (std::size_t n = 0; n < f.size(); ++n) {
@@ -208,6 +209,7 @@ TEST(WireV1RoundTrip, EveryTruncationIsRefused) {
                 case FrameType::status: { StatusReport s; e = decode_status(env.payload, s); break; }
                 case FrameType::command: { NodeCommand c; e = decode_command(env.payload, c); break; }
                 case FrameType::command_ack: { CommandAck a; e = decode_ack(env.payload, a); break; }
+                case FrameType::receipt: { Receipt r; e = decode_receipt(env.payload, r); break; }
             }
             // A batch cut exactly between two fixes is a valid shorter batch: the MIC catches it.
             if (!e) {

@@ -152,5 +152,62 @@ TEST(WireV1Verifier, AuthenticButMalformedPayloadDoesNotAdvance) {
     EXPECT_FALSE(t[7].last_counter);
 }
 
+TEST(WireV1Verifier, FirstContactFindsACounterPastTheFirstRound) {
+    // A gateway with a fresh database hears a node that has sent 200 000 frames before.
+    KeyTable t = table_with_node7();
+    const Verdict v = verify_frame(status_frame(200000), Direction::uplink, t);
+    ASSERT_TRUE(v.accepted);
+    EXPECT_EQ(v.counter, 200000u);
+    EXPECT_EQ(t[7].last_counter, 200000u);
+    // Beyond the searched rounds the first frame cannot be placed: it reads as a bad MIC.
+    KeyTable far = table_with_node7();
+    EXPECT_EQ(verify_frame(status_frame(kFirstContactRounds << 16), Direction::uplink, far).reason, RejectReason::mic);
+    EXPECT_FALSE(far[7].last_counter.has_value());
+}
+
+TEST(WireV1Verifier, ReceiptsAreDownlinkFrames) {
+    KeyTable t = table_with_node7();
+    const Receipt r{0x1234, 0x80000001u};
+    const auto frame = seal_frame(FrameType::receipt, 7, 3, encode_receipt(r), test_key());
+    EXPECT_EQ(frame.size(), 14u);
+    EXPECT_EQ(verify_frame(frame, Direction::uplink, t).reason, RejectReason::malformed);
+    const Verdict v = verify_frame(frame, Direction::downlink, t);
+    ASSERT_TRUE(v.accepted);
+    EXPECT_EQ(std::get<Receipt>(v.payload), r);
+}
+
+TEST(WireV1Receipt, RoundTripsAndRefusesOtherLengths) {
+    const Receipt r{0xBEEF, 0xA5A5F00Fu};
+    const auto bytes = encode_receipt(r);
+    ASSERT_EQ(bytes.size(), 6u);
+    EXPECT_EQ(testing::to_hex(bytes), "efbe0ff0a5a5");
+    Receipt back;
+    ASSERT_FALSE(decode_receipt(bytes, back));
+    EXPECT_EQ(back, r);
+    EXPECT_EQ(decode_receipt(std::span(bytes).first(5), back), WireError::too_short);
+    auto longer = bytes;
+    longer.push_back(0);
+    EXPECT_EQ(decode_receipt(longer, back), WireError::too_long);
+}
+
+TEST(WireV1Receipt, ShowsTheNewestAndTheBitmapWindow) {
+    const Receipt r{100, 0b101u};  // 100 accepted, 99 accepted, 98 not, 97 accepted
+    EXPECT_TRUE(r.shows(100, 100));
+    EXPECT_TRUE(r.shows(100, 99));
+    EXPECT_FALSE(r.shows(100, 98));
+    EXPECT_TRUE(r.shows(100, 97));
+    EXPECT_FALSE(r.shows(100, 101));
+    const Receipt all{100, 0xFFFFFFFFu};
+    EXPECT_TRUE(all.shows(100, 68));   // 32 back: the last bit
+    EXPECT_FALSE(all.shows(100, 67));  // outside the window
+}
+
+TEST(WireV1Receipt, NewestCounterIsPlacedAtOrBelowWhatTheNodeSent) {
+    EXPECT_EQ(receipt_newest_counter(0x00012345, 0x2345), 0x00012345u);
+    EXPECT_EQ(receipt_newest_counter(0x00012345, 0x2340), 0x00012340u);
+    EXPECT_EQ(receipt_newest_counter(0x00012345, 0xFFF0), 0x0000FFF0u);  // from before the wrap
+    EXPECT_EQ(receipt_newest_counter(0x00000005, 0x0009), std::nullopt);  // never sent
+}
+
 }  // namespace
 }  // namespace reckon::wire::v1
