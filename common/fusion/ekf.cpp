@@ -163,12 +163,14 @@ void Ekf::update(const ImuSample& s, double dt_s) noexcept {
     // Correction with z = [a/|a|; m/|m|] against h(q̂⁻) = [R^T a_ref; R^T m_ref].
     double z_meas[6], h_pred[6], jac[6][4], var[6];
     int rows = 3;
-    const Eigen::Vector3d a = s.acc_mps2.normalized();
+    // Unit vectors by one reciprocal square root and three products (Eigen's normalized()
+    // divides each component: three divisions where one suffices).
+    const Eigen::Vector3d a = s.acc_mps2 * (1.0 / std::sqrt(s.acc_mps2.squaredNorm()));
     // a_ref = up (0, 0, 1): what a specific-force accelerometer reads at rest.
     predict_measurement(q_, 0.0, 1.0, h_pred, jac);
     for (int i = 0; i < 3; ++i) z_meas[i] = a[i], var[i] = params_.var_acc;
     if (!flags_.mag_ignored) {
-        const Eigen::Vector3d m = s.mag_uT->normalized();
+        const Eigen::Vector3d m = *s.mag_uT * (1.0 / std::sqrt(s.mag_uT->squaredNorm()));
         double sin_dip;
         if (params_.dip_from_data) {
             // The angle between the specific force (up) and the field is 90 deg + I.
