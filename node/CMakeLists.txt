@@ -1,16 +1,21 @@
 # The node's logic is a library so that the tests exercise the same code as the binary.
 add_library(reckon_node_lib STATIC
+  durable_file.cpp
+  fix_journal.cpp
   http_routes.cpp
   http_server.cpp
   live_calibration.cpp
   mpu9250_source.cpp
   node_app.cpp
   node_config.cpp
+  node_key.cpp
+  node_state.cpp
   probe.cpp
   recorder.cpp
+  run_flags.cpp
 )
 target_link_libraries(reckon_node_lib PUBLIC reckon_common reckon_hw Boost::system Boost::headers nlohmann_json::nlohmann_json
-  OpenSSL::Crypto Threads::Threads)
+  OpenSSL::Crypto Threads::Threads CLI11::CLI11)
 reckon_set_warnings(reckon_node_lib)
 
 add_executable(reckon-node main.cpp)

@@ -5,6 +5,7 @@
 #include "node/node_app.hpp"
 #include "node/node_config.hpp"
 #include "node/probe.hpp"
+#include "node/run_flags.hpp"
 
 #include <CLI/CLI.hpp>
 #include <boost/asio/io_context.hpp>
@@ -17,68 +18,10 @@ namespace {
 
 using reckon::ConfigError;
 using reckon::node::NodeConfig;
-
-reckon::HostPort host_port_flag(const std::string& text, const char* flag) {
-    const auto hp = reckon::parse_host_port(text);
-    if (!hp) throw ConfigError(std::string(flag) + ": '" + text + "' is not HOST:PORT");
-    return *hp;
-}
-
-struct RunFlags {
-    std::string config, air, imu, http, token, log_dir, algorithm, nav, vehicle, mounting, calibration;
-    std::string i2c, gpiochip, radio, spi;
-    int imu_int = -1, reset = 0, dio0 = 0;
-    double frequency_hz = 0, bandwidth_hz = 0;
-    int sf = 0, cr = 0, tx_power = 0, sync_word = 0;
-    bool no_mag = false;
-    int node_id = 0;
-    double rate_hz = 0, fix_rate_hz = 0;
-    std::uint64_t seed = 0;
-};
-
-// The device flags shared by run, calibrate and probe (each maps to the config key of the same
-// meaning, see node_config.hpp).
-void add_imu_flags(CLI::App* cmd, RunFlags& f) {
-    cmd->add_option("--imu", f.imu, "IMU: sim:<experiment> (an emulated MPU-9250 fed by the simulator) or mpu9250 (config: imu)");
-    cmd->add_option("--i2c", f.i2c, "the MPU-9250's I2C bus (config: i2c; default /dev/i2c-1)");
-    cmd->add_option("--gpiochip", f.gpiochip, "GPIO chip of the INT, RESET and DIO0 lines (config: gpiochip; default gpiochip0)");
-    cmd->add_option("--imu-int", f.imu_int, "MPU INT line offset: data ready by interrupt instead of polling (config: imu_int)");
-    cmd->add_option("--rate", f.rate_hz, "IMU sample rate in Hz, 1000/N from 20 to 1000 (config: rate_hz; default 20)");
-    cmd->add_option("--seed", f.seed, "simulated IMU noise seed (config: seed; default 1)");
-}
-
-void add_radio_flags(CLI::App* cmd, RunFlags& f) {
-    cmd->add_option("--radio", f.radio, "LoRa radio: emulated (an SX1276 on the virtual air) or sx127x (config: radio)");
-    cmd->add_option("--spi", f.spi, "the SX127x's spidev (config: spi; default /dev/spidev0.0)");
-    cmd->add_option("--reset", f.reset, "SX127x RESET line offset (config: radio_reset; default 22)");
-    cmd->add_option("--dio0", f.dio0, "SX127x DIO0 line offset (config: radio_dio0; default 25)");
-    cmd->add_option("--frequency", f.frequency_hz, "LoRa channel in Hz (config: frequency_hz; default 868100000)");
-    cmd->add_option("--sf", f.sf, "spreading factor 7..12 (config: spreading_factor; default 7)");
-    cmd->add_option("--bw", f.bandwidth_hz, "bandwidth in Hz (config: bandwidth_hz; default 125000)");
-    cmd->add_option("--cr", f.cr, "coding rate denominator 5..8 for 4/5..4/8 (config: coding_rate; default 5)");
-    cmd->add_option("--tx-power", f.tx_power, "output power on PA_BOOST, 2..20 dBm (config: tx_power_dbm; default 14)");
-    cmd->add_option("--sync-word", f.sync_word, "sync word, 0x12 private or 0x34 LoRaWAN (config: sync_word; default 0x12)");
-}
-
-void merge_devices(const CLI::App& cmd, const RunFlags& f, NodeConfig& c) {
-    if (cmd.count("--imu")) c.imu = f.imu;
-    if (cmd.count("--i2c")) c.i2c = f.i2c;
-    if (cmd.count("--gpiochip")) c.gpiochip = f.gpiochip;
-    if (cmd.count("--imu-int")) c.imu_int = f.imu_int;
-    if (cmd.count("--rate")) c.rate_hz = f.rate_hz;
-    if (cmd.count("--seed")) c.seed = f.seed;
-    if (cmd.get_option_no_throw("--radio") == nullptr) return;
-    if (cmd.count("--radio")) c.radio = f.radio;
-    if (cmd.count("--spi")) c.spi = f.spi;
-    if (cmd.count("--reset")) c.radio_reset = f.reset;
-    if (cmd.count("--dio0")) c.radio_dio0 = f.dio0;
-    if (cmd.count("--frequency")) c.lora.frequency_hz = f.frequency_hz;
-    if (cmd.count("--sf")) c.lora.spreading_factor = f.sf;
-    if (cmd.count("--bw")) c.lora.bandwidth_hz = f.bandwidth_hz;
-    if (cmd.count("--cr")) c.lora.coding_rate_denominator = f.cr;
-    if (cmd.count("--tx-power")) c.lora.tx_power_dbm = f.tx_power;
-    if (cmd.count("--sync-word")) c.lora.sync_word = f.sync_word;
-}
+using reckon::node::RunFlags;
+using reckon::node::add_imu_flags;
+using reckon::node::add_radio_flags;
+using reckon::node::merge_devices;
 
 reckon::node::ImuSetup imu_setup(const NodeConfig& c) {
     reckon::node::ImuSetup s;
@@ -92,34 +35,12 @@ reckon::node::ImuSetup imu_setup(const NodeConfig& c) {
     return s;
 }
 
-NodeConfig merge(const CLI::App& run, const RunFlags& f) {
-    NodeConfig c;
-    if (run.count("--config")) c = reckon::node::load_node_config(f.config, c);
-    if (run.count("--node-id")) {
-        if (f.node_id < 1 || f.node_id > 65535) throw ConfigError("--node-id must be 1..65535");
-        c.node_id = static_cast<std::uint16_t>(f.node_id);
-    }
-    if (run.count("--air")) c.air = host_port_flag(f.air, "--air");
-    if (run.count("--http")) c.http = host_port_flag(f.http, "--http");
-    merge_devices(run, f, c);
-    if (run.count("--token")) c.token = f.token;
-    if (run.count("--fix-rate")) c.fix_rate_hz = f.fix_rate_hz;
-    if (run.count("--log-dir")) c.log_dir = f.log_dir;
-    if (run.count("--algorithm")) c.algorithm = f.algorithm;
-    if (run.count("--nav")) c.nav = f.nav;
-    if (run.count("--vehicle")) c.vehicle = f.vehicle;
-    if (run.count("--mounting")) c.mounting = f.mounting;
-    if (run.count("--calibration")) c.calibration = f.calibration;
-    if (run.count("--no-mag")) c.use_mag = false;
-    reckon::node::validate(c);
-    return c;
-}
-
 int run_node(const NodeConfig& c) {
     boost::asio::io_context io;
     auto imu = std::make_unique<reckon::node::Mpu9250Source>(imu_setup(c));
-    std::cerr << "reckon-node " << c.node_id << ": IMU " << imu->describe() << "\n";
+    const std::string imu_name = imu->describe();
     reckon::node::NodeApp app(io, c, std::move(imu));
+    std::cerr << "reckon-node " << app.node_id() << ": IMU " << imu_name << "\n";
     // Handle SIGINT/SIGTERM before announcing readiness, so that a supervisor that stops us as
     // soon as it reads the line below still gets a clean shutdown (the recording closed).
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
@@ -128,10 +49,10 @@ int run_node(const NodeConfig& c) {
         io.stop();
     });
     app.start();
-    std::cout << "reckon-node " << c.node_id << " listening http=" << app.http_endpoint().address().to_string() << ":"
+    std::cout << "reckon-node " << app.node_id() << " listening http=" << app.http_endpoint().address().to_string() << ":"
               << app.http_endpoint().port() << " air=" << reckon::to_string(c.air) << std::endl;
     io.run();
-    std::cerr << "reckon-node " << c.node_id << ": stopped\n";
+    std::cerr << "reckon-node " << app.node_id() << ": stopped\n";
     return 0;
 }
 
@@ -142,22 +63,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     RunFlags f;
     CLI::App* run = app.add_subcommand("run", "sample the IMU, fuse, dead-reckon and send fixes");
-    run->add_option("--config", f.config, "JSON config file; flags override its keys")->check(CLI::ExistingFile);
-    run->add_option("--air", f.air, "the gateway's virtual-air UDP endpoint HOST:PORT, for the emulated radio (config: air)");
-    add_imu_flags(run, f);
-    add_radio_flags(run, f);
-    run->add_option("--node-id", f.node_id, "node id 1..65535 (config: node_id)");
-    run->add_option("--http", f.http, "HTTP trigger API HOST:PORT, port 0 = any free (config: http)");
-    run->add_option("--token", f.token, "Bearer token for POST /api/record/* (config: token)");
-    run->add_option("--fix-rate", f.fix_rate_hz, "fixes sent per second (config: fix_rate_hz; default 1)");
-    run->add_option("--log-dir", f.log_dir, "directory for raw recordings (config: log_dir; default .)");
-    run->add_option("--algorithm", f.algorithm,
-                    "orientation estimator (config: algorithm; default " + std::string(reckon::kDefaultEstimator) + ")");
-    run->add_option("--nav", f.nav, "navigation pipeline: strapdown or thesis (config: nav; default strapdown)");
-    run->add_option("--vehicle", f.vehicle, "board, foot or free (config: vehicle; default board)");
-    run->add_option("--mounting", f.mounting, "sensor-to-vehicle ROLL,PITCH,YAW in degrees (config: mounting; default 0,0,0)");
-    run->add_option("--calibration", f.calibration, "calibration JSON to apply (config: calibration)");
-    run->add_flag("--no-mag", f.no_mag, "ignore the magnetometer: IMU-only estimator (config: use_mag false)");
+    reckon::node::add_run_flags(run, f);
 
     // probe: what is on the buses.
     RunFlags pf;
@@ -190,7 +96,7 @@ int main(int argc, char** argv) {
         return app.exit(e);
     }
     try {
-        if (run->parsed()) return run_node(merge(*run, f));
+        if (run->parsed()) return run_node(reckon::node::merge_run_flags(*run, f));
         if (probe->parsed()) {
             NodeConfig c;
             if (probe->count("--config")) c = reckon::node::load_node_config(pf.config, c);

@@ -5,7 +5,13 @@
 #include "common/fusion/estimator_registry.hpp"
 #include "common/nav/pipelines.hpp"
 #include "common/sim/experiments.hpp"
+#include "common/hw/lora_radio.hpp"
+#include "common/hw/sx127x_transceiver.hpp"
+#include "common/wire/duty_cycle.hpp"
+#include "common/wire/lora_airtime.hpp"
 #include "node/mpu9250_source.hpp"
+
+#include <cmath>
 
 #include <fstream>
 #include <sstream>
@@ -31,12 +37,13 @@ NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig c) {
     const JsonFields f(j, where);
     f.allow_only({"node_id", "air", "imu", "i2c", "gpiochip", "imu_int", "radio", "spi", "radio_reset", "radio_dio0",
                   "http", "token", "rate_hz", "fix_rate_hz", "log_dir", "seed", "algorithm", "nav", "vehicle",
-                  "mounting", "calibration", "use_mag"},
+                  "mounting", "calibration", "use_mag", "key", "state_dir", "region", "status_interval_s", "queue_limit"},
                  kLoraKeys);
     if (f.has("node_id")) {
         const long long id = f.integer("node_id");
         if (id < 1 || id > 65535) throw ConfigError(where + ": key 'node_id' must be 1..65535");
         c.node_id = static_cast<std::uint16_t>(id);
+        c.node_id_given = true;
     }
     if (f.has("air")) c.air = host_port(f.string("air"), where + ": key 'air'");
     if (f.has("http")) c.http = host_port(f.string("http"), where + ": key 'http'");
@@ -59,6 +66,15 @@ NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig c) {
     if (f.has("mounting")) c.mounting = f.string("mounting");
     if (f.has("calibration")) c.calibration = f.string("calibration");
     if (f.has("use_mag")) c.use_mag = f.boolean("use_mag");
+    if (f.has("key")) c.key = f.string("key");
+    if (f.has("state_dir")) c.state_dir = f.string("state_dir");
+    if (f.has("region")) c.region = f.string("region");
+    if (f.has("status_interval_s")) c.status_interval_s = f.number("status_interval_s");
+    if (f.has("queue_limit")) {
+        const long long n = f.integer("queue_limit");
+        if (n < 1) throw ConfigError(where + ": key 'queue_limit' must be at least 1 fix");
+        c.queue_limit = static_cast<std::uint64_t>(n);
+    }
     if (f.has("seed")) {
         const long long s = f.integer("seed");
         if (s < 0) throw ConfigError(where + ": key 'seed' must be >= 0");
@@ -115,6 +131,24 @@ void validate(const NodeConfig& c) {
         throw ConfigError("--mounting (mounting) must be ROLL,PITCH,YAW in degrees, got '" + c.mounting + "'");
     }
     if (c.air.port == 0) throw ConfigError("--air (air) needs a port other than 0");
+    const auto region = parse_radio_region(c.region);
+    if (!region) throw ConfigError("--region (region) must be eu868, us915 or none, got '" + c.region + "'");
+    if (*region == RadioRegion::us915) {
+        // The shortest frame the node sends (a status, a single fix: about 18 bytes) must fit the
+        // 400 ms dwell time, or nothing could ever go out.
+        const double air_s = time_on_air_s(hw::modulation_of(hw::lora_config_from(c.lora)), 18);
+        if (air_s > region_rules(*region).max_dwell_s) {
+            throw ConfigError("--region us915 (region): an 18-byte frame takes " + std::to_string(std::lround(air_s * 1000)) +
+                              " ms at spreading factor " + std::to_string(c.lora.spreading_factor) +
+                              ", above the 400 ms dwell limit; use a lower --sf or a wider --bw");
+        }
+    }
+    if (!(c.status_interval_s >= 1.0 && c.status_interval_s <= 86400.0)) {
+        throw ConfigError("--status-interval (status_interval_s) must be 1..86400 seconds, got " + std::to_string(c.status_interval_s));
+    }
+    if (c.queue_limit < 1 || c.queue_limit > 10000000) {
+        throw ConfigError("--queue-limit (queue_limit) must be 1..10000000 fixes, got " + std::to_string(c.queue_limit));
+    }
 }
 
 }  // namespace reckon::node

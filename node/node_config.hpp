@@ -37,11 +37,21 @@ struct NodeConfig {
     std::string mounting = "0,0,0";            ///< sensor-to-vehicle ROLL,PITCH,YAW [deg]
     std::filesystem::path calibration;         ///< calibration JSON applied to every sample (empty: none)
     bool use_mag = true;                       ///< false: the estimator's IMU-only variant
+    /// Whether node_id was given (flag or config key): then it must match the key file's.
+    bool node_id_given = false;
+    std::filesystem::path key;          ///< the node's key file (reckon-gateway keygen); run needs one
+    std::filesystem::path state_dir;    ///< counters and fix journal; empty: log_dir
+    std::string region = "eu868";       ///< duty-cycle rules: eu868, us915 or none
+    double status_interval_s = 30.0;    ///< a status frame this often (and a probe while the link is down)
+    std::uint64_t queue_limit = 100000; ///< fixes the node holds at most for store-and-forward
+
+    std::filesystem::path effective_state_dir() const { return state_dir.empty() ? log_dir : state_dir; }
 };
 
 /// Reads a JSON config file (keys: node_id, air, imu, i2c, gpiochip, imu_int, radio, spi,
 /// radio_reset, radio_dio0, the LoRa keys of LoraSettings, http, token, rate_hz, fix_rate_hz,
-/// log_dir, seed, algorithm, nav, vehicle, mounting, calibration, use_mag) over `base`. Throws ConfigError naming the file and key.
+/// log_dir, seed, algorithm, nav, vehicle, mounting, calibration, use_mag, key, state_dir, region,
+/// status_interval_s, queue_limit) over `base`. Throws ConfigError naming the file and key.
 NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig base);
 
 /// Checks ranges and combinations; throws ConfigError naming the flag and its config key.

@@ -1,5 +1,6 @@
 #include "common/hw/hw_error.hpp"
 #include "node/node_app.hpp"
+#include "tests/node/node_test_util.hpp"
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -38,8 +39,9 @@ private:
 TEST(NodeImuFault, ASensorThatStopsAnsweringIsReportedNotReplacedByZeros) {
     boost::asio::io_context io;
     NodeConfig c;
-    std::random_device rd;
-    c.log_dir = std::filesystem::temp_directory_path() / ("reckon-fault-" + std::to_string(rd()));
+    const testing::TempDir dir("reckon-fault");
+    c.log_dir = dir.path();
+    c.key = testing::write_key_file(dir / "key.json", 1);
     c.http = {"127.0.0.1", 0};
     c.air = {"127.0.0.1", 9};  // nobody listens: the fixes go nowhere, which is fine here
     NodeApp app(io, c, std::make_unique<FailingImu>(30));
@@ -57,7 +59,6 @@ TEST(NodeImuFault, ASensorThatStopsAnsweringIsReportedNotReplacedByZeros) {
     EXPECT_EQ(s.at("imu_last_error").get<std::string>(), hw::make_error_code(hw::Errc::nack).message()) << s.dump();
     // The last good sample's time is where the node stopped: no made-up samples after it.
     EXPECT_NEAR(s.at("t_s").get<double>(), 0.05 * 29, 1e-9) << s.dump();
-    std::filesystem::remove_all(c.log_dir);
 }
 
 }  // namespace

@@ -82,6 +82,9 @@ TEST_F(NodeConfigTest, TheRaspberryPiExampleIsAValidConfig) {
     EXPECT_EQ(c.imu, "mpu9250");
     EXPECT_EQ(c.radio, "sx127x");
     EXPECT_EQ(c.lora.sync_word, 0x12);
+    EXPECT_EQ(c.key, "/etc/reckon/node-1.key.json");
+    EXPECT_EQ(c.state_dir, "/var/lib/reckon");
+    EXPECT_EQ(c.region, "eu868");
 }
 
 TEST_F(NodeConfigTest, BadDeviceAndRadioValuesNameTheirFlagAndKey) {
@@ -126,6 +129,34 @@ TEST_F(NodeConfigTest, DefaultsToTheBestNavigationEstimatorAndTheStrapdownPipeli
     EXPECT_EQ(c.vehicle, "board");
     EXPECT_TRUE(c.use_mag);
     EXPECT_NO_THROW(validate(c));
+}
+
+TEST_F(NodeConfigTest, ReadsTheWireV1Keys) {
+    const NodeConfig c = load_node_config(write(R"({"node_id": 7, "key": "/etc/reckon/node-7.json",
+        "state_dir": "/var/lib/reckon", "region": "none", "status_interval_s": 5, "queue_limit": 2000})"), NodeConfig{});
+    EXPECT_EQ(c.key, "/etc/reckon/node-7.json");
+    EXPECT_EQ(c.effective_state_dir(), "/var/lib/reckon");
+    EXPECT_EQ(c.region, "none");
+    EXPECT_EQ(c.status_interval_s, 5.0);
+    EXPECT_EQ(c.queue_limit, 2000u);
+    EXPECT_TRUE(c.node_id_given) << "an explicit node_id must match the key file's";
+    EXPECT_NO_THROW(validate(c));
+    EXPECT_FALSE(load_node_config(write("{}"), NodeConfig{}).node_id_given);
+    EXPECT_EQ(load_node_config(write(R"({"log_dir": "/logs"})"), NodeConfig{}).effective_state_dir(), "/logs");
+}
+
+TEST_F(NodeConfigTest, BadWireV1ValuesNameTheirKey) {
+    EXPECT_NE(error_of(R"({"region": "eu433"})").find("--region (region)"), std::string::npos);
+    EXPECT_NE(error_of(R"({"region": 868})").find("'region'"), std::string::npos);
+    EXPECT_NE(error_of(R"({"region": "us915", "spreading_factor": 11})").find("dwell"), std::string::npos);
+    EXPECT_EQ(error_of(R"({"region": "us915", "spreading_factor": 7})"), "");
+    EXPECT_NE(error_of(R"({"status_interval_s": 0.5})").find("--status-interval (status_interval_s)"), std::string::npos);
+    EXPECT_NE(error_of(R"({"status_interval_s": "often"})").find("'status_interval_s'"), std::string::npos);
+    EXPECT_NE(error_of(R"({"queue_limit": 0})").find("'queue_limit'"), std::string::npos);
+    EXPECT_NE(error_of(R"({"queue_limit": 1.5})").find("'queue_limit'"), std::string::npos);
+    EXPECT_NE(error_of(R"({"queue_limit": 99999999})").find("--queue-limit (queue_limit)"), std::string::npos);
+    EXPECT_NE(error_of(R"({"key": 7})").find("'key'"), std::string::npos);
+    EXPECT_NE(error_of(R"({"state_dir": true})").find("'state_dir'"), std::string::npos);
 }
 
 TEST_F(NodeConfigTest, MissingFileIsAnError) {

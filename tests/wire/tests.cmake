@@ -3,6 +3,7 @@ set(RECKON_WIRE_TEST_SOURCES
   wire/aes_cmac_test.cpp
   wire/duty_cycle_test.cpp
   wire/key_file_test.cpp
+  wire/uplink_scheduler_test.cpp
   wire/v1_codec_test.cpp
   wire/v1_verifier_test.cpp
 )
