@@ -30,6 +30,8 @@ add_library(reckon_gateway_lib STATIC
   gateway_app.cpp
   gateway_config.cpp
   ingest.cpp
+  key_directory.cpp
+  receipt_window.cpp
 )
 target_link_libraries(reckon_gateway_lib PUBLIC reckon_common reckon_hw reckon_gateway_store Boost::system Boost::headers
   nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)

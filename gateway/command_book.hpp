@@ -1,43 +1,56 @@
 #pragma once
 
-#include "common/wire/frames.hpp"
+#include "common/wire/v1_messages.hpp"
+#include "gateway/store/store.hpp"
 
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace reckon::gateway {
 
-/// The newest command asked of each node, until the node's fixes acknowledge it. Commands go
-/// down in the receive window after each uplink (LoRaWAN class A style), repeated until acked.
+/// The newest command asked of each node, until the node acknowledges it. Commands go down in
+/// the receive window after each uplink (LoRaWAN class A style), repeated with the same seq
+/// until the node's command_ack names it. Seqs come from the Store, so a restarted gateway never
+/// reuses a number the node has already carried out (it would only be re-acked, not executed).
 class CommandBook {
 public:
+    enum class State { pending, acked, refused };
+
     struct Entry {
-        wire::Command command = wire::Command::start_recording;
-        std::uint16_t seq = 0;
+        wire::v1::NodeCommand command;
         std::int64_t issued_ms = 0;
-        bool acked = false;
-        std::int64_t acked_ms = 0;
+        State state = State::pending;
+        std::int64_t acked_ms = 0;  ///< when the node's ack (done or refused) arrived
     };
 
-    /// Queues `command` for `node_id`, replacing one not yet acked (the newest wish wins).
-    const Entry& issue(std::uint16_t node_id, wire::Command command, std::int64_t now_ms);
+    explicit CommandBook(Store& store) : store_(store) {}
 
-    /// Learns from an uplink which command the node has carried out; returns the frame to send
-    /// back in its receive window, if a command is still waiting.
-    std::optional<wire::CommandFrame> on_uplink(std::uint16_t node_id, std::uint16_t acked_seq, std::int64_t now_ms);
+    /// Queues a command for `node_id` under a new seq, replacing one not yet acked (the newest
+    /// wish wins). Throws std::invalid_argument for an argument the command cannot carry (see
+    /// wire::v1::encode_command) and StoreError for a node the database does not know.
+    const Entry& issue(std::uint16_t node_id, wire::v1::CommandCode code, std::uint32_t argument, std::int64_t now_ms);
+
+    /// The node's ack: marks the waiting command acked or refused when the seq is its own (an
+    /// ack of an older, replaced command changes nothing), and raises the persisted seq so a
+    /// number the node has used is never issued again.
+    void on_ack(std::uint16_t node_id, const wire::v1::CommandAck& ack, std::int64_t now_ms);
+
+    /// The command to send in the node's receive window, if one is waiting for its ack.
+    std::optional<wire::v1::NodeCommand> pending(std::uint16_t node_id) const;
 
     std::optional<Entry> entry(std::uint16_t node_id) const;
 
-    static std::string action_name(wire::Command c);
+    /// "start" / "stop" (as POST /api/nodes/{id}/record names them), "set_fix_interval",
+    /// "set_estimator".
+    static std::string action_name(wire::v1::CommandCode c);
+    static std::string_view state_name(State s);
 
 private:
-    struct NodeState {
-        std::uint16_t last_acked_seq = 0;  ///< as reported by the node, so numbering survives our restarts
-        std::optional<Entry> entry;
-    };
-    std::map<std::uint16_t, NodeState> nodes_;
+    Store& store_;
+    std::map<std::uint16_t, Entry> entries_;
 };
 
 }  // namespace reckon::gateway

@@ -6,6 +6,9 @@
 
 #include <iostream>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace reckon::gateway {
 
@@ -20,13 +23,14 @@ std::int64_t now_ms() {
 
 }  // namespace
 
-GatewayApp::GatewayApp(asio::io_context& net, const GatewayConfig& config)
+GatewayApp::GatewayApp(asio::io_context& net, const GatewayConfig& config, wire::v1::KeyTable keys)
     : net_(net),
       config_(config),
       db_work_(asio::make_work_guard(db_io_)),
       store_(config.db),
-      ingest_(store_, commands_, stats_),
-      router_(store_, commands_, stats_,
+      commands_(store_),
+      ingest_(store_, commands_, stats_, status_, std::move(keys)),
+      router_(store_, commands_, stats_, status_,
               [this] {
                   const double up = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
                   return nlohmann::json{{"ws_clients", hub_.size()}, {"uptime_s", up}};
@@ -87,39 +91,54 @@ void GatewayApp::on_air_frame(hw::LoraPacket packet) {
         // A corrupted packet is no frame of anyone's; the link has counted it.
         return;
     }
-    asio::post(db_io_, [this, frame = std::move(packet.bytes), rssi = packet.rssi_dbm, snr = packet.snr_db] {
+    asio::post(db_io_, [this, frame = std::move(packet.bytes), meta = RadioMeta{packet.rssi_dbm, packet.snr_db}] {
         IngestResult r;
         try {
-            r = ingest_.on_frame(frame, now_ms());
+            r = ingest_.on_frame(frame, now_ms(), meta);
         } catch (const StoreError& e) {
-            // The frame is lost, as on a busy radio; the database and earlier fixes are intact.
-            std::cerr << "reckon-gateway: could not store a fix: " << e.what() << "\n";
+            // The frame is lost, as on a busy radio; the database and earlier fixes are intact,
+            // and the node's counter was not advanced, so its re-sent fixes are accepted.
+            std::cerr << "reckon-gateway: could not store a frame: " << e.what() << "\n";
+            return;
+        } catch (const std::exception& e) {
+            // Not expected (the payload was verified and decoded); one frame must not end the
+            // database thread.
+            std::cerr << "reckon-gateway: could not handle a " << frame.size() << "-byte frame: " << e.what() << "\n";
             return;
         }
-        if (!r.rejected.empty()) {
+        if (r.reason) {
             // Log the first rejects in full and then one in a thousand: a noisy neighbour on our
             // frequency must not fill the disk.
-            if (rejects_logged_ < 10 || stats_.frames_rejected % 1000 == 0) {
-                std::cerr << "reckon-gateway: rejected a " << frame.size() << "-byte frame (RSSI " << rssi << " dBm, SNR "
-                          << snr << " dB): "
-                          << r.rejected << " (" << stats_.frames_rejected << " so far)\n";
+            const std::uint64_t total = stats_.frames_rejected.load();
+            if (rejects_logged_ < 10 || total % 1000 == 0) {
+                std::cerr << "reckon-gateway: rejected a " << frame.size() << "-byte frame";
+                if (r.node_id != 0) std::cerr << " of node " << r.node_id;
+                std::cerr << " (RSSI " << meta.rssi_dbm << " dBm, SNR " << meta.snr_db << " dB): " << r.rejected
+                          << (r.duplicate_frame ? ", a duplicate of a frame already accepted" : "") << " ("
+                          << stats_.rejected(*r.reason) << " " << wire::v1::reason_name(*r.reason) << ", " << total
+                          << " rejected so far)\n";
             }
             ++rejects_logged_;
             return;
         }
-        std::string message;
-        if (r.stored) {
-            nlohmann::json j = to_json(*r.stored);
-            j["type"] = "fix";
-            message = j.dump();
+        if (!r.downlink_error.empty()) {
+            std::cerr << "reckon-gateway: no answer to node " << r.node_id << ": " << r.downlink_error << "\n";
         }
         // The answer goes out at once: the node listens only in a short window after its uplink.
         if (r.downlink && link_) {
-            link_->send(std::vector<std::uint8_t>(r.downlink->begin(), r.downlink->end()));
+            link_->send(std::move(*r.downlink));
             stats_.downlinks_sent.fetch_add(1, std::memory_order_relaxed);
         }
-        asio::post(net_, [this, message = std::move(message)] {
-            if (!message.empty()) hub_.broadcast(message);
+        if (r.stored.empty()) return;
+        std::vector<std::string> messages;
+        messages.reserve(r.stored.size());
+        for (const StoredFix& f : r.stored) {
+            nlohmann::json j = to_json(f);
+            j["type"] = "fix";
+            messages.push_back(j.dump());
+        }
+        asio::post(net_, [this, messages = std::move(messages)] {
+            for (const std::string& m : messages) hub_.broadcast(m);
         });
     });
 }

@@ -8,6 +8,7 @@
 #include "gateway/gateway_config.hpp"
 #include "gateway/ingest.hpp"
 #include "gateway/ingest_stats.hpp"
+#include "gateway/node_status.hpp"
 #include "common/hw/lora_link.hpp"
 #include "common/hw/lora_radio.hpp"
 #include "gateway/store/store.hpp"
@@ -26,8 +27,9 @@ namespace reckon::gateway {
 /// that SQLite never blocks a socket and no lock guards the data.
 class GatewayApp {
 public:
-    /// Opens the database (throws StoreError naming the file).
-    GatewayApp(boost::asio::io_context& net, const GatewayConfig& config);
+    /// Opens the database (throws StoreError naming the file). `keys`: the trusted nodes
+    /// (load_key_directory); empty, every frame is rejected as unknown_node.
+    GatewayApp(boost::asio::io_context& net, const GatewayConfig& config, wire::v1::KeyTable keys);
     ~GatewayApp();
 
     /// Binds the HTTP socket, opens the radio (real or emulated; throws std::runtime_error naming
@@ -51,6 +53,7 @@ private:
     Store store_;
     CommandBook commands_;
     IngestStats stats_;
+    NodeStatusBook status_;
     Hub hub_;
     Ingest ingest_;
     ApiRouter router_;

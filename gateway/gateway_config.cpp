@@ -15,7 +15,7 @@ GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConf
     const std::string where = "config file " + file.string();
     const nlohmann::json j = parse_json_config(text.str(), where);
     const JsonFields f(j, where);
-    f.allow_only({"http", "air", "radio", "spi", "gpiochip", "radio_reset", "radio_dio0", "db", "web", "ws_queue_limit"},
+    f.allow_only({"http", "air", "radio", "spi", "gpiochip", "radio_reset", "radio_dio0", "db", "web", "keys", "ws_queue_limit"},
                  kLoraKeys);
     auto host_port = [&](const char* key) {
         const std::string text_value = f.string(key);
@@ -33,6 +33,7 @@ GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConf
     read_lora_settings(f, c.lora);
     if (f.has("db")) c.db = f.string("db");
     if (f.has("web")) c.web = f.string("web");
+    if (f.has("keys")) c.keys = f.string("keys");
     if (f.has("ws_queue_limit")) {
         const long long n = f.integer("ws_queue_limit");
         if (n < 1 || n > 100000) throw ConfigError(where + ": key 'ws_queue_limit' must be 1..100000");
@@ -54,6 +55,9 @@ void validate(const GatewayConfig& c) {
     }
     if (!std::filesystem::exists(c.web / "index.html", ec)) {
         throw ConfigError("--web (web): '" + c.web.string() + "' has no index.html");
+    }
+    if (!c.keys.empty() && !std::filesystem::is_directory(c.keys, ec)) {
+        throw ConfigError("--keys (keys): '" + c.keys.string() + "' is not a directory");
     }
 }
 

@@ -21,13 +21,16 @@ struct GatewayConfig {
     LoraSettings lora;     ///< must match the nodes' settings
     std::filesystem::path db = "reckon.db";
     std::filesystem::path web = "web";  ///< static dashboard files
+    /// Directory of trusted node key files (*.json, keygen's output); empty: none, and every
+    /// frame is rejected as unknown_node.
+    std::filesystem::path keys;
     /// Per WebSocket client: messages waiting beyond this drop the oldest (a slow tab never
     /// stalls ingest or grows memory).
     int ws_queue_limit = 512;
 };
 
 /// Reads a JSON config file (keys: http, air, radio, spi, gpiochip, radio_reset, radio_dio0, the
-/// LoRa keys of LoraSettings, db, web, ws_queue_limit) over `base`; throws
+/// LoRa keys of LoraSettings, db, web, keys, ws_queue_limit) over `base`; throws
 /// ConfigError naming the file and key.
 GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConfig base);
 

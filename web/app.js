@@ -2,6 +2,7 @@
 // WebSocket. Plain ES module, no build step, no external resources.
 
 const POLL_MS = 2000;           // /api/nodes + /api/stats: last-seen and command state
+const LINK_LOST_MS = 90000;     // no frame for three status intervals (30 s each): the link is down
 const BACKOFF_MIN_MS = 500;     // WebSocket reconnect delay, doubled per failure...
 const BACKOFF_MAX_MS = 10000;   // ...up to this
 const MIN_EXTENT_M = 2;         // never zoom in further than this, so one fix is not a dot-sized map
@@ -51,10 +52,10 @@ function ensureNode(id) {
   if (node) return node;
   node = {
     id, colour: colourOf(id),
-    info: { id, last_seen_ms: 0, recording: false, current_track_id: 0, fix_count: 0, command: null },
+    info: { id, last_seen_ms: 0, recording: false, current_track_id: 0, fix_count: 0, command: null, status: null, link: null },
     trackId: 0, trackCount: 0, fixes: [], last: null, bounds: null,
     drawn: 0, rebuild: true,   // how many fixes the polyline already has; rebuild: redraw it all
-    busy: false,               // a record command is in flight
+    busy: false,               // a command is in flight
     commandSetAt: -Infinity,   // performance.now() when the gateway accepted our last command
   };
   node.polyline = svgEl('polyline', { class: 'track', 'data-node-id': id, stroke: node.colour });
@@ -232,6 +233,12 @@ function showStats(stats) {
   set('#stat-frames-received', stats.frames_received);
   set('#stat-frames-rejected', stats.frames_rejected);
   set('#stat-fixes-stored', stats.fixes_stored);
+  const r = stats.rejected_by_reason || {};
+  const pair = (a, b) => (Number.isFinite(a) && Number.isFinite(b) ? `${a.toLocaleString('en')} / ${b.toLocaleString('en')}` : '–');
+  $('#stat-rejected-auth').textContent = pair(r.mic, r.replay);
+  $('#stat-rejected-other').textContent = pair(r.unknown_node, r.malformed);
+  set('#stat-duplicate-frames', stats.duplicate_frames);
+  $('#stat-bytes-per-fix').textContent = Number.isFinite(stats.bytes_per_fix) ? stats.bytes_per_fix.toFixed(1) : '–';
 }
 
 async function sendRecord(node, action) {
@@ -255,6 +262,28 @@ async function sendRecord(node, action) {
   }
 }
 
+/** POST /api/nodes/{id}/command: a setting for the node (fix interval, estimator). */
+async function sendCommand(node, body, what) {
+  if (node.busy) return;
+  node.busy = true;
+  updatePanel(node);
+  try {
+    const res = await api(`/api/nodes/${node.id}/command`, {
+      method: 'POST',
+      headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify(body),
+    });
+    node.info.command = { ...res, state: res.state || 'pending' };
+    node.commandSetAt = performance.now();
+    setError(`command-${node.id}`, null);
+  } catch (err) {
+    setError(`command-${node.id}`, `Node ${node.id}: could not ${what}: ${err.message}`);
+  } finally {
+    node.busy = false;
+    updatePanel(node);
+  }
+}
+
 // ---------------------------------------------------------------- panel
 
 function makePanelEntry(node) {
@@ -269,6 +298,19 @@ function makePanelEntry(node) {
     btn.setAttribute('aria-label', `${action === 'start' ? 'Start' : 'Stop'} recording on node ${node.id}`);
     btn.addEventListener('click', () => sendRecord(node, action));
   }
+  const intervalForm = li.querySelector('.fix-interval-form');
+  intervalForm.addEventListener('submit', (ev) => {
+    ev.preventDefault();
+    const s = Number(li.querySelector('.fix-interval-input').value);
+    sendCommand(node, { command: 'set_fix_interval', fix_interval_s: s }, 'set the fix interval');
+  });
+  const estimatorForm = li.querySelector('.estimator-form');
+  estimatorForm.addEventListener('submit', (ev) => {
+    ev.preventDefault();
+    const name = li.querySelector('.estimator-input').value.trim();
+    sendCommand(node, { command: 'set_estimator', estimator: name }, 'set the estimator');
+  });
+  for (const sel of ['.fix-interval-input', '.estimator-input']) li.querySelector(sel).dataset.nodeId = node.id;
   // Keep the list in id order whatever order the nodes were heard in.
   const list = $('#node-list');
   const next = [...list.children].find((el) => Number(el.dataset.nodeId) > node.id);
@@ -290,12 +332,39 @@ function updatePanel(node) {
   q('.motion-text').textContent = last ? (last.stationary ? 'at rest' : 'moving') : '–';
   q('.heading-text').textContent = last ? `${headingDeg(last)}° (CCW from east)` : '–';
   const cmd = info.command;
-  q('.command-state').textContent = node.busy ? 'sending…' : cmd ? `${cmd.action}: ${cmd.state}` : 'none';
+  q('.command-state').textContent = node.busy ? 'sending…' : cmd ? `${commandLabel(cmd)}: ${cmd.state}` : 'none';
   q('.command-state').dataset.state = cmd ? cmd.state : '';
   // aria-disabled rather than disabled: a disabled button would drop the keyboard focus.
-  q('.record-start').setAttribute('aria-disabled', node.busy);
-  q('.record-stop').setAttribute('aria-disabled', node.busy);
+  for (const sel of ['.record-start', '.record-stop', '.fix-interval-set', '.estimator-set']) {
+    q(sel).setAttribute('aria-disabled', node.busy);
+  }
+  const st = info.status;
+  q('.battery-text').textContent = !st ? '–' : st.battery_percent == null ? 'unknown' : `${st.battery_percent} %`;
+  q('.queue-text').textContent = !st ? '–' : st.queue_depth === 0 ? 'empty' : `${st.queue_depth.toLocaleString('en')} fixes waiting`;
+  q('.settings-text').textContent = !st ? '–'
+    : `${st.estimator ?? `estimator #${st.estimator_id}`}, every ${+st.fix_interval_s.toFixed(2)} s`;
+  updateLink(node);
   updateLastSeen(node);
+}
+
+/** "start" and "stop" as the record buttons name them; the settings with their value. */
+function commandLabel(cmd) {
+  if (cmd.action === 'set_fix_interval' && Number.isFinite(cmd.fix_interval_s)) return `every ${cmd.fix_interval_s} s`;
+  if (cmd.action === 'set_estimator') return `use ${cmd.estimator ?? `#${cmd.estimator_id}`}`;
+  return cmd.action;
+}
+
+/** Signal of the node's newest accepted frame; "lost" when none came for LINK_LOST_MS. */
+function updateLink(node) {
+  const el = node.li.querySelector('.link-text');
+  const link = node.info.link;
+  if (!link) { el.textContent = '–'; el.dataset.lost = 'false'; return; }
+  const lost = Date.now() - link.heard_ms > LINK_LOST_MS;
+  const rssi = Number.isFinite(link.rssi_dbm) ? `${Math.round(link.rssi_dbm)} dBm` : '';
+  const snr = Number.isFinite(link.snr_db) ? `SNR ${link.snr_db.toFixed(1)}` : '';
+  const signal = [rssi, snr].filter(Boolean).join(', ');
+  el.textContent = lost ? `lost${rssi ? ` (was ${rssi})` : ''}` : signal || 'up';
+  el.dataset.lost = String(lost);
 }
 
 function updateLastSeen(node) {

@@ -1,6 +1,9 @@
 #include "gateway/api/json_views.hpp"
 
+#include "common/fusion/estimator_registry.hpp"
+
 #include <cmath>
+#include <string>
 
 namespace reckon::gateway {
 namespace {
@@ -8,24 +11,63 @@ namespace {
 // JSON has no NaN: a component the node could not compute is sent as null.
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+/// The registry name of estimator `id` (the index the wire uses), or null for an id this build
+/// does not know.
+nlohmann::json estimator_name(std::uint32_t id) {
+    const auto registry = estimator_registry();
+    if (id >= registry.size()) return nullptr;
+    return std::string(registry[id].name);
+}
+
 }  // namespace
 
 nlohmann::json to_json(const CommandBook::Entry& e) {
-    return {{"action", CommandBook::action_name(e.command)},
-            {"seq", e.seq},
-            {"state", e.acked ? "acked" : "pending"},
-            {"issued_ms", e.issued_ms},
-            {"acked_ms", e.acked ? nlohmann::json(e.acked_ms) : nlohmann::json(nullptr)}};
+    nlohmann::json j = {{"action", CommandBook::action_name(e.command.code)},
+                        {"seq", e.command.seq},
+                        {"state", CommandBook::state_name(e.state)},
+                        {"issued_ms", e.issued_ms},
+                        {"acked_ms", e.state != CommandBook::State::pending ? nlohmann::json(e.acked_ms)
+                                                                              : nlohmann::json(nullptr)}};
+    if (e.command.code == wire::v1::CommandCode::set_fix_interval) {
+        j["fix_interval_s"] = e.command.argument / 100.0;
+    } else if (e.command.code == wire::v1::CommandCode::set_estimator) {
+        j["estimator"] = estimator_name(e.command.argument);
+        j["estimator_id"] = e.command.argument;
+    }
+    return j;
 }
 
-nlohmann::json to_json(const NodeRow& n, const std::optional<CommandBook::Entry>& command) {
+nlohmann::json to_json(const wire::v1::StatusReport& s, std::int64_t received_ms) {
+    return {{"received_ms", received_ms},
+            {"battery_percent", s.battery_percent ? nlohmann::json(*s.battery_percent) : nlohmann::json(nullptr)},
+            {"recording", s.recording},
+            {"track_id", s.track_id},
+            {"sample_rate_hz", s.sample_rate_hz},
+            {"fix_interval_s", s.fix_interval_10ms / 100.0},
+            {"estimator", estimator_name(s.estimator_id)},
+            {"estimator_id", s.estimator_id},
+            {"queue_depth", s.queue_depth},
+            {"imu_errors", s.imu_errors},
+            {"radio_errors", s.radio_errors},
+            {"storage_errors", s.storage_errors}};
+}
+
+nlohmann::json to_json(const NodeRow& n, const std::optional<CommandBook::Entry>& command, const NodeStatus* status) {
+    nlohmann::json link = nullptr;
+    nlohmann::json report = nullptr;
+    if (status != nullptr) {
+        link = {{"heard_ms", status->heard_ms}, {"rssi_dbm", number(status->rssi_dbm)}, {"snr_db", number(status->snr_db)}};
+        if (status->report) report = to_json(*status->report, status->report_ms);
+    }
     return {{"id", n.id},
             {"first_seen_ms", n.first_seen_ms},
             {"last_seen_ms", n.last_seen_ms},
             {"recording", n.recording},
             {"current_track_id", n.current_track_id},
             {"fix_count", n.fix_count},
-            {"command", command ? to_json(*command) : nlohmann::json(nullptr)}};
+            {"command", command ? to_json(*command) : nlohmann::json(nullptr)},
+            {"status", report},
+            {"link", link}};
 }
 
 nlohmann::json to_json(const TrackRow& t) {

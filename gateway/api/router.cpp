@@ -2,11 +2,15 @@
 
 #include "gateway/api/json_views.hpp"
 
+#include "common/fusion/estimator_registry.hpp"
+
 #include <boost/beast/http/field.hpp>
 #include <boost/beast/http/verb.hpp>
 
 #include <charconv>
+#include <cmath>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -74,12 +78,26 @@ HttpResponse ApiRouter::handle(const HttpRequest& req, std::int64_t now_ms) {
     try {
         if (parts.size() == 2 && parts[1] == "stats") {
             if (!get) return error(req, http::status::method_not_allowed, "use GET");
-            nlohmann::json j = {{"frames_received", stats_.frames_received.load()},
-                                {"frames_rejected", stats_.frames_rejected.load()},
-                                {"fixes_stored", store_.fix_count()},
-                                {"duplicates", stats_.duplicates.load()},
-                                {"payload_bytes", stats_.payload_bytes.load()},
-                                {"downlinks_sent", stats_.downlinks_sent.load()}};
+            using wire::v1::RejectReason;
+            const std::int64_t fixes = store_.fix_count();
+            const std::uint64_t bytes = stats_.payload_bytes.load();
+            nlohmann::json j = {
+                {"frames_received", stats_.frames_received.load()},
+                {"frames_rejected", stats_.frames_rejected.load()},
+                {"rejected_by_reason",
+                 {{"mic", stats_.rejected(RejectReason::mic)},
+                  {"replay", stats_.rejected(RejectReason::replay)},
+                  {"unknown_node", stats_.rejected(RejectReason::unknown_node)},
+                  {"malformed", stats_.rejected(RejectReason::malformed)}}},
+                {"duplicate_frames", stats_.duplicate_frames.load()},
+                {"fixes_stored", fixes},
+                {"duplicates", stats_.duplicates.load()},
+                {"payload_bytes", bytes},
+                // Every byte received (rejected frames, statuses and acks too) per fix kept:
+                // what one stored position costs on air.
+                {"bytes_per_fix", fixes > 0 ? nlohmann::json(static_cast<double>(bytes) / static_cast<double>(fixes))
+                                            : nlohmann::json(nullptr)},
+                {"downlinks_sent", stats_.downlinks_sent.load()}};
             if (extra_stats_) j.update(extra_stats_());
             return json_response(req, http::status::ok, j);
         }
@@ -87,7 +105,8 @@ HttpResponse ApiRouter::handle(const HttpRequest& req, std::int64_t now_ms) {
             if (!get) return error(req, http::status::method_not_allowed, "use GET");
             nlohmann::json list = nlohmann::json::array();
             for (const NodeRow& n : store_.nodes()) {
-                list.push_back(to_json(n, commands_.entry(static_cast<std::uint16_t>(n.id))));
+                const auto id = static_cast<std::uint16_t>(n.id);
+                list.push_back(to_json(n, commands_.entry(id), status_.find(id)));
             }
             return json_response(req, http::status::ok, list);
         }
@@ -99,7 +118,8 @@ HttpResponse ApiRouter::handle(const HttpRequest& req, std::int64_t now_ms) {
             const auto node_id = static_cast<std::uint16_t>(*id);
             if (parts.size() == 3) {
                 if (!get) return error(req, http::status::method_not_allowed, "use GET");
-                return json_response(req, http::status::ok, to_json(*node, commands_.entry(node_id)));
+                return json_response(req, http::status::ok,
+                                     to_json(*node, commands_.entry(node_id), status_.find(node_id)));
             }
             if (parts.size() == 4 && parts[3] == "tracks") {
                 if (!get) return error(req, http::status::method_not_allowed, "use GET");
@@ -122,10 +142,16 @@ HttpResponse ApiRouter::handle(const HttpRequest& req, std::int64_t now_ms) {
                     return error(req, http::status::bad_request, "\"action\" must be \"start\" or \"stop\"");
                 }
                 const auto& e = commands_.issue(
-                    node_id, action == "start" ? wire::Command::start_recording : wire::Command::stop_recording, now_ms);
+                    node_id,
+                    action == "start" ? wire::v1::CommandCode::start_recording : wire::v1::CommandCode::stop_recording,
+                    0, now_ms);
                 nlohmann::json j = to_json(e);
                 j["node_id"] = node_id;
                 return json_response(req, http::status::accepted, j);
+            }
+            if (parts.size() == 4 && parts[3] == "command") {
+                if (req.method() != http::verb::post) return error(req, http::status::method_not_allowed, "use POST");
+                return command(req, node_id, now_ms);
             }
         }
         if (parts.size() == 4 && parts[1] == "tracks" && parts[3] == "fixes") {
@@ -152,6 +178,80 @@ HttpResponse ApiRouter::handle(const HttpRequest& req, std::int64_t now_ms) {
         return error(req, http::status::service_unavailable, std::string("database: ") + e.what());
     }
     return error(req, http::status::not_found, "no such endpoint: " + std::string(path));
+}
+
+// POST /api/nodes/{id}/command: {"command": NAME, ...}, NAME one of start_recording,
+// stop_recording, set_fix_interval (with "fix_interval_s") and set_estimator (with "estimator",
+// a registry name). Strict: an unknown field is an error, so a misspelt argument is never
+// silently dropped.
+HttpResponse ApiRouter::command(const HttpRequest& req, std::uint16_t node_id, std::int64_t now_ms) {
+    constexpr const char* kUsage =
+        "body must be a JSON object: {\"command\": \"start_recording\" | \"stop_recording\" | "
+        "\"set_fix_interval\" (with \"fix_interval_s\": seconds) | \"set_estimator\" (with \"estimator\": name)}";
+    constexpr double kMaxIntervalS = 3600.0;
+    nlohmann::json body;
+    try {
+        body = nlohmann::json::parse(req.body());
+    } catch (const nlohmann::json::parse_error&) {
+        return error(req, http::status::bad_request, kUsage);
+    }
+    if (!body.is_object() || !body.contains("command") || !body["command"].is_string()) {
+        return error(req, http::status::bad_request, kUsage);
+    }
+    const std::string name = body["command"].get<std::string>();
+    using wire::v1::CommandCode;
+    CommandCode code = CommandCode::start_recording;
+    const char* argument_key = nullptr;
+    if (name == "start_recording") {
+        code = CommandCode::start_recording;
+    } else if (name == "stop_recording") {
+        code = CommandCode::stop_recording;
+    } else if (name == "set_fix_interval") {
+        code = CommandCode::set_fix_interval;
+        argument_key = "fix_interval_s";
+    } else if (name == "set_estimator") {
+        code = CommandCode::set_estimator;
+        argument_key = "estimator";
+    } else {
+        return error(req, http::status::bad_request, "unknown command '" + name + "'; " + kUsage);
+    }
+    for (const auto& [key, value] : body.items()) {
+        if (key != "command" && (argument_key == nullptr || key != argument_key)) {
+            return error(req, http::status::bad_request, "unknown field '" + key + "' for command '" + name + "'");
+        }
+    }
+    std::uint32_t argument = 0;
+    if (code == CommandCode::set_fix_interval) {
+        const auto it = body.find("fix_interval_s");
+        const double s = it != body.end() && it->is_number() ? it->get<double>() : std::nan("");
+        // The wire carries 10 ms ticks, at least one.
+        if (!std::isfinite(s) || s < 0.01 || s > kMaxIntervalS) {
+            return error(req, http::status::bad_request,
+                         "set_fix_interval needs \"fix_interval_s\": a number of seconds from 0.01 to 3600");
+        }
+        argument = static_cast<std::uint32_t>(std::llround(s * 100.0));
+    } else if (code == CommandCode::set_estimator) {
+        const auto it = body.find("estimator");
+        if (it == body.end() || !it->is_string()) {
+            return error(req, http::status::bad_request, "set_estimator needs \"estimator\": a name");
+        }
+        const std::string wanted = it->get<std::string>();
+        const auto registry = estimator_registry();
+        std::string known;
+        bool found = false;
+        for (std::size_t i = 0; i < registry.size(); ++i) {
+            if (registry[i].name == wanted) {
+                argument = static_cast<std::uint32_t>(i);
+                found = true;
+            }
+            known += (i ? ", " : "") + std::string(registry[i].name);
+        }
+        if (!found) return error(req, http::status::bad_request, "unknown estimator '" + wanted + "'; known: " + known);
+    }
+    const auto& e = commands_.issue(node_id, code, argument, now_ms);
+    nlohmann::json j = to_json(e);
+    j["node_id"] = node_id;
+    return json_response(req, http::status::accepted, j);
 }
 
 }  // namespace reckon::gateway

@@ -3,12 +3,14 @@
 #include "common/config/config_error.hpp"
 #include "gateway/gateway_app.hpp"
 #include "gateway/gateway_config.hpp"
+#include "gateway/key_directory.hpp"
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 
 #include <csignal>
 #include <iostream>
+#include <utility>
 
 namespace reckon::gateway {
 namespace {
@@ -39,6 +41,9 @@ ServeCommand::ServeCommand(CLI::App& app)
     sub_->add_option("--sync-word", sync_word_, "sync word, 0x12 private or 0x34 LoRaWAN (config: sync_word; default 0x12)");
     sub_->add_option("--db", db_, "SQLite database file, created if missing (config: db)");
     sub_->add_option("--web", web_, "directory of the dashboard's static files (config: web)");
+    sub_->add_option("--keys", keys_,
+                     "directory of trusted node key files, *.json of mode 0600 from keygen (config: keys); "
+                     "without it every frame is rejected as unknown_node");
     sub_->add_option("--ws-queue-limit", ws_queue_limit_,
                      "messages a slow WebSocket client may have waiting (config: ws_queue_limit; default 512)");
 }
@@ -62,6 +67,10 @@ int ServeCommand::run() {
         if (sub_->count("--sync-word")) c.lora.sync_word = sync_word_;
         if (sub_->count("--db")) c.db = db_;
         if (sub_->count("--web")) c.web = web_;
+        if (sub_->count("--keys")) {
+            if (keys_.empty()) throw ConfigError("--keys must name a directory");
+            c.keys = keys_;
+        }
         if (sub_->count("--ws-queue-limit")) {
             if (ws_queue_limit_ < 1 || ws_queue_limit_ > 100000) throw ConfigError("--ws-queue-limit must be 1..100000");
             c.ws_queue_limit = ws_queue_limit_;
@@ -71,13 +80,34 @@ int ServeCommand::run() {
         std::cerr << "reckon-gateway: " << e.what() << "\n";
         return 2;
     }
+    wire::v1::KeyTable keys;
+    if (c.keys.empty()) {
+        std::cerr << "reckon-gateway: warning: no --keys directory (config: keys): every frame will be rejected as "
+                     "unknown_node; make node keys with `reckon-gateway keygen --node-id N --output DIR/nodeN.json`\n";
+    } else {
+        try {
+            keys = load_key_directory(c.keys);
+        } catch (const KeyDirectoryError& e) {
+            std::cerr << "reckon-gateway: --keys (keys): " << e.what() << "\n";
+            return 2;
+        }
+        if (keys.empty()) {
+            std::cerr << "reckon-gateway: warning: --keys (keys) '" << c.keys.string()
+                      << "' holds no *.json key file: every frame will be rejected as unknown_node\n";
+        } else {
+            std::cerr << "reckon-gateway: trusting " << keys.size() << " node key" << (keys.size() == 1 ? "" : "s")
+                      << " from '" << c.keys.string() << "' (nodes";
+            for (const auto& [id, k] : keys) std::cerr << " " << id;
+            std::cerr << ")\n";
+        }
+    }
 
     boost::asio::io_context io;
     // Handle SIGINT/SIGTERM before announcing readiness: a supervisor that stops us as soon as it
     // reads the line below must get a clean shutdown, not the default kill.
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
     signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
-    GatewayApp app(io, c);
+    GatewayApp app(io, c, std::move(keys));
     app.start();
     const auto http = app.http_endpoint();
     std::cout << "reckon-gateway listening http=" << http.address().to_string() << ":" << http.port()

@@ -15,7 +15,7 @@ public:
 
 private:
     CLI::App* sub_;
-    std::string config_, http_, air_, db_, web_;
+    std::string config_, http_, air_, db_, web_, keys_;
     std::string radio_, spi_, gpiochip_;
     int reset_ = 0, dio0_ = 0, sf_ = 0, cr_ = 0, tx_power_ = 0, sync_word_ = 0;
     double frequency_hz_ = 0, bandwidth_hz_ = 0;

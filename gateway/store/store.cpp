@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -58,6 +59,15 @@ CREATE TABLE fixes (
     received_ms INTEGER NOT NULL,
     PRIMARY KEY (track_id, seq)
 ) WITHOUT ROWID;
+)sql",
+    // 1 -> 2 (wire v1). The per-node counters of the authenticated protocol, on the node row:
+    // the last accepted uplink counter (NULL: no v1 frame yet, the verifier's first contact),
+    // the counter of the next downlink and the last command seq issued. ADD COLUMN keeps every
+    // row; nodes heard before v1 get NULL / 0 / 0.
+    R"sql(
+ALTER TABLE nodes ADD COLUMN last_uplink_counter INTEGER;
+ALTER TABLE nodes ADD COLUMN next_downlink_counter INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE nodes ADD COLUMN last_command_seq INTEGER NOT NULL DEFAULT 0;
 )sql",
 };
 
@@ -154,15 +164,28 @@ struct Store::Statements {
                       " VALUES (?1, ?2, ?2, ?3)"
                       " ON CONFLICT (id) DO UPDATE SET last_seen_ms = excluded.last_seen_ms"),
           set_node_recording(db, path, "UPDATE nodes SET recording = ?2 WHERE id = ?1"),
-          newest_track(db, path,
-                       "SELECT t.id, t.node_track,"
-                       " (SELECT max(f.seq) FROM fixes f WHERE f.track_id = t.id)"
-                       " FROM tracks t WHERE t.node_id = ?1 ORDER BY t.id DESC LIMIT 1"),
+          track_of_node_track(db, path,
+                              "SELECT t.id, (SELECT max(f.seq) FROM fixes f WHERE f.track_id = t.id)"
+                              " FROM tracks t WHERE t.node_id = ?1 AND t.node_track = ?2"
+                              " ORDER BY t.id DESC LIMIT 1"),
+          newest_track_id(db, path, "SELECT max(id) FROM tracks WHERE node_id = ?1"),
           fix_exists(db, path, "SELECT 1 FROM fixes WHERE track_id = ?1 AND seq = ?2"),
           insert_track(db, path,
                        "INSERT INTO tracks (node_id, node_track, started_ms, last_ms, recording)"
                        " VALUES (?1, ?2, ?3, ?3, ?4)"),
-          update_track(db, path, "UPDATE tracks SET last_ms = ?2, recording = ?3 WHERE id = ?1"),
+          // ?4: the fix is the track's newest, so its recording flag is the track's state (a
+          // back-filled older fix must not rewrite it).
+          update_track(db, path,
+                       "UPDATE tracks SET last_ms = ?2, recording = CASE WHEN ?4 THEN ?3 ELSE recording END"
+                       " WHERE id = ?1"),
+          set_uplink_counter(db, path, "UPDATE nodes SET last_uplink_counter = ?2 WHERE id = ?1"),
+          get_uplink_counter(db, path, "SELECT last_uplink_counter FROM nodes WHERE id = ?1"),
+          get_downlink_counter(db, path, "SELECT next_downlink_counter FROM nodes WHERE id = ?1"),
+          set_downlink_counter(db, path, "UPDATE nodes SET next_downlink_counter = ?2 WHERE id = ?1"),
+          get_command_seq(db, path, "SELECT last_command_seq FROM nodes WHERE id = ?1"),
+          set_command_seq(db, path, "UPDATE nodes SET last_command_seq = ?2 WHERE id = ?1"),
+          raise_command_seq(db, path,
+                            "UPDATE nodes SET last_command_seq = max(last_command_seq, ?2) WHERE id = ?1"),
           insert_fix(db, path,
                      "INSERT INTO fixes (track_id, seq, t_s, x, y, z, vx, vy, vz,"
                      " qw, qx, qy, qz, stationary, recording, received_ms)"
@@ -183,10 +206,18 @@ struct Store::Statements {
     Statement rollback;
     Statement upsert_node;
     Statement set_node_recording;
-    Statement newest_track;
+    Statement track_of_node_track;
+    Statement newest_track_id;
     Statement fix_exists;
     Statement insert_track;
     Statement update_track;
+    Statement set_uplink_counter;
+    Statement get_uplink_counter;
+    Statement get_downlink_counter;
+    Statement set_downlink_counter;
+    Statement get_command_seq;
+    Statement set_command_seq;
+    Statement raise_command_seq;
     Statement insert_fix;
     Statement all_nodes;
     Statement one_node;
@@ -307,55 +338,44 @@ const Store::Statements& Store::statements() const {
     return *stmts_;
 }
 
-// Track assignment, per fix, looking only at the node's newest track T:
-//   - no T, or fix.track_id != T.node_track           -> new track (new recording on the node)
-//   - (T, fix.seq) already stored                      -> duplicate: the same frame heard twice
-//                                                         (LoRa retransmission, two receive
-//                                                         paths); ignored, only last_seen moves
-//   - fix.seq below T's highest stored seq, not stored -> the node restarted and counts from 0
-//                                                         again: new track
-//   - otherwise (seq above T's highest)                 -> appended to T
-// Consequences, accepted because nodes number their frames monotonically and LoRa does not
-// reorder: a restarted node whose first seq collides with a stored seq of T (same node track)
-// is taken for a duplicate until it passes T's highest seq; a frame delayed past a newer one
-// opens a new track; a late frame of an older node track opens a new track too.
-std::optional<StoredFix> Store::append(const Fix& fix, std::int64_t received_ms) {
+// Track assignment, per fix: the fix goes to the node's newest gateway track T with the fix's
+// node-local track number.
+//   - no such T                          -> new track (a new recording or run of the node)
+//   - (T, fix.seq) already stored         -> duplicate: the same fix heard twice (two receive
+//                                            paths, a re-sent batch); ignored, only last_seen
+//                                            moves
+//   - otherwise                           -> stored in T at its seq, wherever that falls: fixes
+//                                            re-sent after a link outage fill their gap
+// In wire v1 seq is the node's time in 10 ms ticks, which restarts with each run of the node;
+// the node then takes a new track number (it persists the last one), so a node restart opens a
+// new track by the first rule. (v0 had no such promise and guessed restarts from seq going back;
+// that guess would now tear every back-filled fix into a track of its own.)
+// Only the track's newest fix sets the track's recording state, and only a newest fix of the
+// node's newest track sets the node's, so a late fix never rewrites the present.
+std::optional<StoredFix> Store::store_fix(const Fix& fix, std::int64_t received_ms) {
     const Statements& s = statements();
     const auto node_id = static_cast<std::int64_t>(fix.node_id);
     const auto node_track = static_cast<std::int64_t>(fix.track_id);
     const auto seq = static_cast<std::int64_t>(fix.seq);
 
-    Transaction tx(s.begin, s.commit, s.rollback);
-
-    // Recording is only set on first sight here; for a known node it is updated below, once
-    // we know the fix is not a (possibly stale) duplicate.
-    Query(s.upsert_node).bind(1, node_id).bind(2, received_ms).bind(3, fix.recording).run();
-
     std::int64_t track_id = 0;
-    bool new_track = true;
-    bool duplicate = false;
+    bool found = false;
+    bool newest_in_track = true;
     {
         // Scoped so both queries are reset (their read cursors closed) before any COMMIT.
-        Query q(s.newest_track);
-        q.bind(1, node_id);
-        if (q.step() && q.int64(1) == node_track) {
+        Query q(s.track_of_node_track);
+        q.bind(1, node_id).bind(2, node_track);
+        if (q.step()) {
+            found = true;
             track_id = q.int64(0);
-            new_track = false;
-            const bool has_fixes = !q.is_null(2);
-            const std::int64_t max_seq = q.int64(2);
-
+            if (!q.is_null(1)) newest_in_track = seq > q.int64(1);
             Query exists(s.fix_exists);
             exists.bind(1, track_id).bind(2, seq);
-            duplicate = exists.step();
-            if (!duplicate && has_fixes && seq < max_seq) new_track = true;  // restart
+            if (exists.step()) return std::nullopt;
         }
     }
-    if (duplicate) {
-        tx.commit();  // keeps the last_seen update, nothing else was written
-        return std::nullopt;
-    }
 
-    if (new_track) {
+    if (!found) {
         Query(s.insert_track)
             .bind(1, node_id)
             .bind(2, node_track)
@@ -364,7 +384,12 @@ std::optional<StoredFix> Store::append(const Fix& fix, std::int64_t received_ms)
             .run();
         track_id = sqlite3_last_insert_rowid(db_);
     } else {
-        Query(s.update_track).bind(1, track_id).bind(2, received_ms).bind(3, fix.recording).run();
+        Query(s.update_track)
+            .bind(1, track_id)
+            .bind(2, received_ms)
+            .bind(3, fix.recording)
+            .bind(4, newest_in_track)
+            .run();
     }
 
     const Eigen::Quaterniond& q = fix.q_body_to_enu;
@@ -386,10 +411,141 @@ std::optional<StoredFix> Store::append(const Fix& fix, std::int64_t received_ms)
         .bind(15, fix.recording)
         .bind(16, received_ms)
         .run();
-    Query(s.set_node_recording).bind(1, node_id).bind(2, fix.recording).run();
 
-    tx.commit();
+    bool newest_track = false;
+    {
+        Query n(s.newest_track_id);
+        n.bind(1, node_id);
+        newest_track = n.step() && n.int64(0) == track_id;
+    }
+    if (newest_track && newest_in_track) {
+        Query(s.set_node_recording).bind(1, node_id).bind(2, fix.recording).run();
+    }
     return StoredFix{track_id, received_ms, fix};
+}
+
+std::optional<StoredFix> Store::append(const Fix& fix, std::int64_t received_ms) {
+    const Statements& s = statements();
+    Transaction tx(s.begin, s.commit, s.rollback);
+    // Recording is only set on first sight here; for a known node store_fix updates it once it
+    // knows the fix is not a (possibly stale) duplicate.
+    Query(s.upsert_node)
+        .bind(1, static_cast<std::int64_t>(fix.node_id))
+        .bind(2, received_ms)
+        .bind(3, fix.recording)
+        .run();
+    auto stored = store_fix(fix, received_ms);
+    tx.commit();  // for a duplicate this keeps the last_seen update, nothing else was written
+    return stored;
+}
+
+BatchResult Store::accept_batch(std::uint16_t node_id, std::uint32_t counter, std::span<const Fix> fixes,
+                                std::int64_t received_ms) {
+    const Statements& s = statements();
+    for (const Fix& f : fixes) {
+        if (f.node_id != node_id) {
+            throw std::invalid_argument("Store::accept_batch: a fix of node " + std::to_string(f.node_id) +
+                                        " in a frame of node " + std::to_string(node_id));
+        }
+    }
+    Transaction tx(s.begin, s.commit, s.rollback);
+    const auto id = static_cast<std::int64_t>(node_id);
+    Query(s.upsert_node)
+        .bind(1, id)
+        .bind(2, received_ms)
+        .bind(3, !fixes.empty() && fixes.front().recording)
+        .run();
+    Query(s.set_uplink_counter).bind(1, id).bind(2, static_cast<std::int64_t>(counter)).run();
+    BatchResult result;
+    for (const Fix& f : fixes) {
+        if (auto stored = store_fix(f, received_ms)) {
+            result.stored.push_back(std::move(*stored));
+        } else {
+            ++result.duplicates;
+        }
+    }
+    tx.commit();
+    return result;
+}
+
+void Store::accept_frame(std::uint16_t node_id, std::uint32_t counter, std::int64_t received_ms,
+                         std::optional<bool> recording) {
+    const Statements& s = statements();
+    Transaction tx(s.begin, s.commit, s.rollback);
+    const auto id = static_cast<std::int64_t>(node_id);
+    Query(s.upsert_node).bind(1, id).bind(2, received_ms).bind(3, recording.value_or(false)).run();
+    Query(s.set_uplink_counter).bind(1, id).bind(2, static_cast<std::int64_t>(counter)).run();
+    if (recording) Query(s.set_node_recording).bind(1, id).bind(2, *recording).run();
+    tx.commit();
+}
+
+std::optional<std::uint32_t> Store::last_uplink_counter(std::uint16_t node_id) const {
+    Query q(statements().get_uplink_counter);
+    q.bind(1, static_cast<std::int64_t>(node_id));
+    if (!q.step() || q.is_null(0)) return std::nullopt;
+    return static_cast<std::uint32_t>(q.int64(0));
+}
+
+namespace {
+
+StoreError no_node_error(const std::filesystem::path& path, std::uint16_t node_id) {
+    return StoreError("SQLite database '" + path.string() + "': node " + std::to_string(node_id) +
+                      " is not in the database");
+}
+
+}  // namespace
+
+std::uint32_t Store::take_downlink_counter(std::uint16_t node_id) {
+    const Statements& s = statements();
+    const auto id = static_cast<std::int64_t>(node_id);
+    Transaction tx(s.begin, s.commit, s.rollback);
+    std::int64_t next = 0;
+    {
+        Query q(s.get_downlink_counter);
+        q.bind(1, id);
+        if (!q.step()) throw no_node_error(path_, node_id);
+        next = q.int64(0);
+    }
+    if (next < 0 || next > std::int64_t{0xFFFFFFFF}) {
+        throw StoreError("SQLite database '" + path_.string() + "': node " + std::to_string(node_id) +
+                         " has used up its 2^32 downlink counters; it needs a new key");
+    }
+    Query(s.set_downlink_counter).bind(1, id).bind(2, next + 1).run();
+    tx.commit();
+    return static_cast<std::uint32_t>(next);
+}
+
+std::uint32_t Store::take_command_seq(std::uint16_t node_id) {
+    const Statements& s = statements();
+    const auto id = static_cast<std::int64_t>(node_id);
+    Transaction tx(s.begin, s.commit, s.rollback);
+    std::int64_t last = 0;
+    {
+        Query q(s.get_command_seq);
+        q.bind(1, id);
+        if (!q.step()) throw no_node_error(path_, node_id);
+        last = q.int64(0);
+    }
+    if (last < 0 || last >= std::int64_t{0xFFFFFFFF}) {
+        throw StoreError("SQLite database '" + path_.string() + "': node " + std::to_string(node_id) +
+                         " has used up its command numbers");
+    }
+    Query(s.set_command_seq).bind(1, id).bind(2, last + 1).run();
+    tx.commit();
+    return static_cast<std::uint32_t>(last + 1);
+}
+
+void Store::note_command_seq(std::uint16_t node_id, std::uint32_t seq) {
+    Query(statements().raise_command_seq)
+        .bind(1, static_cast<std::int64_t>(node_id))
+        .bind(2, static_cast<std::int64_t>(seq))
+        .run();
+}
+
+std::uint32_t Store::last_command_seq(std::uint16_t node_id) const {
+    Query q(statements().get_command_seq);
+    q.bind(1, static_cast<std::int64_t>(node_id));
+    return q.step() ? static_cast<std::uint32_t>(q.int64(0)) : 0;
 }
 
 std::vector<NodeRow> Store::nodes() const {

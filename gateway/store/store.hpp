@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -46,6 +47,12 @@ struct StoredFix {
     Fix fix;
 };
 
+/// What became of the fixes of one accepted position batch.
+struct BatchResult {
+    std::vector<StoredFix> stored;  ///< the fixes that were new, in the batch's order
+    std::size_t duplicates = 0;     ///< fixes already stored (a re-sent or re-heard fix)
+};
+
 /// The gateway's SQLite database: nodes, tracks and fixes. One connection per Store; a Store is
 /// used from one thread at a time. WAL mode so that readers on other connections never block
 /// the writer.
@@ -59,11 +66,39 @@ public:
     Store(Store&&) noexcept;
     Store& operator=(Store&&) noexcept;
 
-    /// Stores one fix received at `received_ms`, creating the node on first sight and a new
-    /// track when the fix's node-local track number changes or its sequence number goes back
-    /// (the node restarted). A fix whose (node, node track, seq) is already stored is ignored
-    /// (returns std::nullopt): the same frame heard twice is stored once.
+    /// Stores one fix received at `received_ms`, creating the node on first sight. A fix goes
+    /// to the node's newest gateway track with the fix's node-local track number (a new one
+    /// when there is none), in seq order wherever it falls, so back-filled fixes land in their
+    /// gap. A fix whose (node, node track, seq) is already stored is ignored (returns
+    /// std::nullopt): the same fix heard twice is stored once.
     std::optional<StoredFix> append(const Fix& fix, std::int64_t received_ms);
+
+    /// An accepted uplink frame of `node_id` with full counter `counter` carrying `fixes`: in
+    /// ONE transaction, records the counter as the node's last accepted uplink counter, moves
+    /// last_seen, and stores each fix as append() does. Either all of it is written or, on a
+    /// StoreError, none.
+    BatchResult accept_batch(std::uint16_t node_id, std::uint32_t counter, std::span<const Fix> fixes,
+                             std::int64_t received_ms);
+    /// An accepted uplink frame without fixes (status, command ack): records the counter and
+    /// last_seen, creating the node on first sight; `recording`, when given (a status), becomes
+    /// the node's recording state.
+    void accept_frame(std::uint16_t node_id, std::uint32_t counter, std::int64_t received_ms,
+                      std::optional<bool> recording = std::nullopt);
+    /// The last accepted uplink counter of the node, or std::nullopt before its first v1 frame.
+    std::optional<std::uint32_t> last_uplink_counter(std::uint16_t node_id) const;
+
+    /// The downlink counter for the node's next downlink, and persists counter + 1 before
+    /// returning, so no counter is ever used twice. Counts from 0; throws StoreError for a node
+    /// not in the database or a counter space used up (2^32 downlinks).
+    std::uint32_t take_downlink_counter(std::uint16_t node_id);
+    /// The next command seq for the node (the last one + 1, from 1), persisted before returning;
+    /// throws StoreError for a node not in the database.
+    std::uint32_t take_command_seq(std::uint16_t node_id);
+    /// Raises the node's last command seq to `seq` if it is lower (the node acked a number this
+    /// database never issued, e.g. after a database was replaced), so that no later command
+    /// reuses it.
+    void note_command_seq(std::uint16_t node_id, std::uint32_t seq);
+    std::uint32_t last_command_seq(std::uint16_t node_id) const;
 
     std::vector<NodeRow> nodes() const;
     std::optional<NodeRow> node(std::int64_t node_id) const;
@@ -75,12 +110,14 @@ public:
     std::int64_t fix_count() const;
 
     /// The schema version this build writes (PRAGMA user_version after migration).
-    static constexpr int kSchemaVersion = 1;
+    static constexpr int kSchemaVersion = 2;
 
 private:
     struct Statements;  // the prepared statements, defined in store.cpp
 
     void open_and_migrate();
+    /// The body of append(), inside the caller's transaction, after the node row exists.
+    std::optional<StoredFix> store_fix(const Fix& fix, std::int64_t received_ms);
     void close() noexcept;
     /// The prepared statements; throws StoreError on a moved-from Store.
     const Statements& statements() const;

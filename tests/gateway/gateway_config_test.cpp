@@ -40,8 +40,11 @@ TEST(GatewayConfig, TheRaspberryPiExampleReadsEveryRadioKey) {
     EXPECT_EQ(c.lora.frequency_hz, 868.1e6);
     EXPECT_EQ(c.lora.spreading_factor, 7);
     EXPECT_EQ(c.lora.sync_word, 0x12);
+    EXPECT_EQ(c.keys, "/etc/reckon/keys");
+    // The Pi's paths do not exist here; with local ones the rest of the example validates.
     GatewayConfig local = c;
     local.web = RECKON_SOURCE_DIR "/web";
+    local.keys = RECKON_SOURCE_DIR "/web";  // any directory: validate only checks that it is one
     EXPECT_NO_THROW(validate(local));
 }
 
@@ -52,6 +55,16 @@ TEST(GatewayConfig, BadRadioValuesNameTheirFlagAndKey) {
     EXPECT_NE(error_of(R"({"radio_dio0": -1})").find("radio_dio0"), std::string::npos);
     EXPECT_NE(error_of(R"({"bandwidth_hz": "wide"})").find("'bandwidth_hz'"), std::string::npos);
     EXPECT_NE(error_of(R"({"sync": 18})").find("unknown key 'sync'"), std::string::npos);
+}
+
+TEST(GatewayConfig, KeysNamesADirectory) {
+    const auto file = write_temp(R"({"keys": "/etc"})");
+    const GatewayConfig c = load_gateway_config(file, GatewayConfig{});
+    std::filesystem::remove(file);
+    EXPECT_EQ(c.keys, "/etc");
+    EXPECT_TRUE(GatewayConfig{}.keys.empty());  // default: none
+    EXPECT_NE(error_of(R"({"keys": "/no/such/reckon/keys"})").find("--keys (keys)"), std::string::npos);
+    EXPECT_NE(error_of(R"({"keys": 5})").find("'keys'"), std::string::npos);
 }
 
 }  // namespace

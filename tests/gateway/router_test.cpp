@@ -1,5 +1,6 @@
 #include "gateway/api/router.hpp"
 
+#include "common/fusion/estimator_registry.hpp"
 #include "test_db.hpp"
 
 #include <boost/beast/http/verb.hpp>
@@ -35,9 +36,10 @@ protected:
 
     testing::TempDir dir;
     Store store{dir.path() / "gw.db"};
-    CommandBook commands;
+    CommandBook commands{store};
     IngestStats stats;
-    ApiRouter router{store, commands, stats, [] { return nlohmann::json{{"ws_clients", 0}}; }};
+    NodeStatusBook status;
+    ApiRouter router{store, commands, stats, status, [] { return nlohmann::json{{"ws_clients", 0}}; }};
 };
 
 TEST_F(RouterTest, ListsNodesTracksAndFixes) {
@@ -49,6 +51,8 @@ TEST_F(RouterTest, ListsNodesTracksAndFixes) {
     EXPECT_EQ(nodes[0]["id"], 1);
     EXPECT_EQ(nodes[0]["fix_count"], 5);
     EXPECT_TRUE(nodes[0]["command"].is_null());
+    EXPECT_TRUE(nodes[0]["status"].is_null());  // not heard over the air since start
+    EXPECT_TRUE(nodes[0]["link"].is_null());
     const auto track_id = nodes[0]["current_track_id"].get<std::int64_t>();
 
     auto tracks = json_of(call(http::verb::get, "/api/nodes/1/tracks"));
@@ -76,6 +80,45 @@ TEST_F(RouterTest, StatsHaveTheContractKeys) {
     EXPECT_EQ(j["frames_rejected"], 2);
     EXPECT_EQ(j["fixes_stored"], 5);
     EXPECT_TRUE(j.contains("ws_clients"));
+    for (const char* key : {"duplicates", "payload_bytes", "downlinks_sent", "duplicate_frames"}) {
+        EXPECT_EQ(j[key], 0) << key;
+    }
+    EXPECT_TRUE(j["bytes_per_fix"].is_number());
+    EXPECT_EQ(j["bytes_per_fix"], 0.0);
+    ASSERT_TRUE(j["rejected_by_reason"].is_object());
+    EXPECT_EQ(j["rejected_by_reason"].size(), 4u);
+    for (const char* reason : {"mic", "replay", "unknown_node", "malformed"}) {
+        EXPECT_EQ(j["rejected_by_reason"][reason], 0) << reason;
+    }
+
+    stats.rejected(wire::v1::RejectReason::mic) = 3;
+    stats.rejected(wire::v1::RejectReason::replay) = 4;
+    stats.rejected(wire::v1::RejectReason::unknown_node) = 5;
+    stats.rejected(wire::v1::RejectReason::malformed) = 6;
+    stats.duplicate_frames = 2;
+    stats.payload_bytes = 80;
+    j = json_of(call(http::verb::get, "/api/stats"));
+    EXPECT_EQ(j["rejected_by_reason"]["mic"], 3);
+    EXPECT_EQ(j["rejected_by_reason"]["replay"], 4);
+    EXPECT_EQ(j["rejected_by_reason"]["unknown_node"], 5);
+    EXPECT_EQ(j["rejected_by_reason"]["malformed"], 6);
+    EXPECT_EQ(j["duplicate_frames"], 2);
+    EXPECT_EQ(j["payload_bytes"], 80);
+    EXPECT_DOUBLE_EQ(j["bytes_per_fix"].get<double>(), 16.0);  // 80 bytes for 5 fixes
+}
+
+TEST(RouterStats, BytesPerFixIsNullWithoutFixes) {
+    testing::TempDir dir;
+    Store store{dir.path() / "gw.db"};
+    CommandBook commands{store};
+    IngestStats stats;
+    stats.payload_bytes = 40;
+    NodeStatusBook status;
+    ApiRouter router{store, commands, stats, status};
+    HttpRequest req{http::verb::get, "/api/stats", 11};
+    const auto j = nlohmann::json::parse(router.handle(req, 0).body());
+    EXPECT_TRUE(j["bytes_per_fix"].is_null());
+    EXPECT_EQ(j["payload_bytes"], 40);
 }
 
 TEST_F(RouterTest, RecordQueuesACommand) {
@@ -85,9 +128,141 @@ TEST_F(RouterTest, RecordQueuesACommand) {
     EXPECT_EQ(j["node_id"], 1);
     EXPECT_EQ(j["action"], "start");
     EXPECT_EQ(j["state"], "pending");
+    EXPECT_EQ(j["seq"], 1);
+    EXPECT_TRUE(j["acked_ms"].is_null());
     ASSERT_TRUE(commands.entry(1));
-    EXPECT_EQ(commands.entry(1)->command, wire::Command::start_recording);
+    EXPECT_EQ(commands.entry(1)->command.code, wire::v1::CommandCode::start_recording);
     EXPECT_EQ(json_of(call(http::verb::get, "/api/nodes"))[0]["command"]["state"], "pending");
+
+    res = call(http::verb::post, "/api/nodes/1/record", R"({"action":"stop"})");
+    ASSERT_EQ(res.result(), http::status::accepted);
+    EXPECT_EQ(json_of(res)["action"], "stop");
+    EXPECT_EQ(json_of(res)["seq"], 2);
+    commands.on_ack(1, {2, wire::v1::AckResult::done}, 6000);
+    j = json_of(call(http::verb::get, "/api/nodes/1"))["command"];
+    EXPECT_EQ(j["action"], "stop");
+    EXPECT_EQ(j["state"], "acked");
+    EXPECT_EQ(j["acked_ms"], 6000);
+}
+
+TEST_F(RouterTest, CommandEndpointQueuesV1Commands) {
+    auto res = call(http::verb::post, "/api/nodes/1/command", R"({"command":"set_fix_interval","fix_interval_s":0.5})");
+    ASSERT_EQ(res.result(), http::status::accepted) << res.body();
+    auto j = json_of(res);
+    EXPECT_EQ(j["node_id"], 1);
+    EXPECT_EQ(j["action"], "set_fix_interval");
+    EXPECT_EQ(j["fix_interval_s"], 0.5);
+    EXPECT_EQ(j["state"], "pending");
+    ASSERT_TRUE(commands.pending(1));
+    EXPECT_EQ(*commands.pending(1), (wire::v1::NodeCommand{j["seq"].get<std::uint32_t>(),
+                                                           wire::v1::CommandCode::set_fix_interval, 50}));
+
+    res = call(http::verb::post, "/api/nodes/1/command", R"({"command":"set_estimator","estimator":"madgwick"})");
+    ASSERT_EQ(res.result(), http::status::accepted) << res.body();
+    j = json_of(res);
+    EXPECT_EQ(j["action"], "set_estimator");
+    EXPECT_EQ(j["estimator"], "madgwick");
+    const std::uint32_t index = commands.pending(1)->argument;
+    ASSERT_LT(index, estimator_registry().size());
+    EXPECT_EQ(estimator_registry()[index].name, "madgwick");
+    EXPECT_EQ(j["estimator_id"], index);
+
+    // The node refuses it: the node list says so.
+    commands.on_ack(1, {j["seq"].get<std::uint32_t>(), wire::v1::AckResult::refused}, 7000);
+    j = json_of(call(http::verb::get, "/api/nodes"))[0]["command"];
+    EXPECT_EQ(j["state"], "refused");
+    EXPECT_EQ(j["action"], "set_estimator");
+
+    for (const char* body : {R"({"command":"start_recording"})", R"({"command":"stop_recording"})"}) {
+        res = call(http::verb::post, "/api/nodes/1/command", body);
+        EXPECT_EQ(res.result(), http::status::accepted) << body;
+    }
+    EXPECT_EQ(commands.pending(1)->code, wire::v1::CommandCode::stop_recording);
+    EXPECT_EQ(json_of(res)["action"], "stop");
+}
+
+TEST_F(RouterTest, CommandEndpointErrorsSayWhatIsWrong) {
+    struct Case {
+        std::string target, body;
+        http::status status;
+        std::string says;
+    };
+    const Case cases[] = {
+        {"/api/nodes/1/command", "not json", http::status::bad_request, "JSON object"},
+        {"/api/nodes/1/command", R"([1])", http::status::bad_request, "JSON object"},
+        {"/api/nodes/1/command", R"({"fix_interval_s":1})", http::status::bad_request, "\"command\""},
+        {"/api/nodes/1/command", R"({"command":"dance"})", http::status::bad_request, "unknown command 'dance'"},
+        {"/api/nodes/1/command", R"({"command":"set_fix_interval"})", http::status::bad_request, "fix_interval_s"},
+        {"/api/nodes/1/command", R"({"command":"set_fix_interval","fix_interval_s":"1"})", http::status::bad_request,
+         "fix_interval_s"},
+        {"/api/nodes/1/command", R"({"command":"set_fix_interval","fix_interval_s":0})", http::status::bad_request,
+         "0.01 to 3600"},
+        {"/api/nodes/1/command", R"({"command":"set_fix_interval","fix_interval_s":4000})", http::status::bad_request,
+         "0.01 to 3600"},
+        {"/api/nodes/1/command", R"({"command":"set_fix_interval","interval":1})", http::status::bad_request,
+         "unknown field 'interval'"},
+        {"/api/nodes/1/command", R"({"command":"set_estimator","estimator":"kalman9"})", http::status::bad_request,
+         "unknown estimator 'kalman9'; known: "},
+        {"/api/nodes/1/command", R"({"command":"set_estimator","estimator":3})", http::status::bad_request,
+         "\"estimator\""},
+        {"/api/nodes/1/command", R"({"command":"start_recording","estimator":"madgwick"})", http::status::bad_request,
+         "unknown field 'estimator'"},
+        {"/api/nodes/9/command", R"({"command":"start_recording"})", http::status::not_found, "no node 9"},
+        {"/api/nodes/0/command", R"({"command":"start_recording"})", http::status::bad_request, "1..65535"},
+    };
+    for (const Case& c : cases) {
+        const auto res = call(http::verb::post, c.target, c.body);
+        EXPECT_EQ(res.result(), c.status) << c.target << " " << c.body;
+        const auto j = json_of(res);
+        ASSERT_TRUE(j.contains("error")) << c.body;
+        EXPECT_NE(j["error"].get<std::string>().find(c.says), std::string::npos) << c.body << " -> " << j["error"];
+    }
+    EXPECT_EQ(call(http::verb::get, "/api/nodes/1/command").result(), http::status::method_not_allowed);
+    EXPECT_FALSE(commands.entry(1));  // no bad request queued anything
+    EXPECT_EQ(store.last_command_seq(1), 0u);  // nor spent a seq
+}
+
+TEST_F(RouterTest, NodesShowTheLatestStatusAndLink) {
+    wire::v1::StatusReport s;
+    s.battery_percent = 64;
+    s.recording = true;
+    s.track_id = 3;
+    s.sample_rate_hz = 100;
+    s.fix_interval_10ms = 50;
+    s.estimator_id = 0;
+    s.queue_depth = 17;
+    s.imu_errors = 1;
+    s.radio_errors = 2;
+    s.storage_errors = 3;
+    status.on_status(1, s, 4000);
+    status.on_heard(1, 4100, -97.0, 5.5);
+    for (const auto& node : {json_of(call(http::verb::get, "/api/nodes"))[0], json_of(call(http::verb::get, "/api/nodes/1"))}) {
+        const auto& st = node["status"];
+        ASSERT_TRUE(st.is_object()) << node;
+        EXPECT_EQ(st["received_ms"], 4000);
+        EXPECT_EQ(st["battery_percent"], 64);
+        EXPECT_EQ(st["recording"], true);
+        EXPECT_EQ(st["track_id"], 3);
+        EXPECT_EQ(st["sample_rate_hz"], 100);
+        EXPECT_DOUBLE_EQ(st["fix_interval_s"].get<double>(), 0.5);
+        EXPECT_EQ(st["estimator_id"], 0);
+        EXPECT_EQ(st["estimator"], std::string(estimator_registry()[0].name));
+        EXPECT_EQ(st["queue_depth"], 17);
+        EXPECT_EQ(st["imu_errors"], 1);
+        EXPECT_EQ(st["radio_errors"], 2);
+        EXPECT_EQ(st["storage_errors"], 3);
+        EXPECT_EQ(node["link"]["heard_ms"], 4100);
+        EXPECT_EQ(node["link"]["rssi_dbm"], -97.0);
+        EXPECT_EQ(node["link"]["snr_db"], 5.5);
+    }
+    // Battery unknown and an estimator id this build does not know: null, not made up.
+    s.battery_percent.reset();
+    s.estimator_id = 1000;
+    status.on_status(1, s, 5000);
+    const auto st = json_of(call(http::verb::get, "/api/nodes/1"))["status"];
+    EXPECT_TRUE(st["battery_percent"].is_null());
+    EXPECT_TRUE(st["estimator"].is_null());
+    EXPECT_EQ(st["estimator_id"], 1000);
 }
 
 TEST_F(RouterTest, BadRequestsGetClearErrors) {

@@ -221,28 +221,41 @@ TEST_F(StoreTest, NewTrackWhenNodeTrackChanges) {
     EXPECT_EQ(node->fix_count, 3);
 }
 
-TEST_F(StoreTest, NewTrackWhenNodeRestarts) {
+TEST_F(StoreTest, BackFilledFixesLandInTheirGap) {
+    // Wire v1: a node re-sends the fixes of lost frames later (store-and-forward). They belong
+    // to the same track, between the fixes around them, not to a new track.
     Store store(db_path_);
-    for (std::uint32_t seq = 0; seq < 5; ++seq) {
-        ASSERT_TRUE(store.append(make_fix(1, 0, 100 + seq), 1000 + seq));
-    }
-    const auto before = store.node(1);
-    ASSERT_TRUE(before.has_value());
-
-    // Rebooted: same node track number, seq back to a value below the stored ones that was
-    // never stored.
-    const auto restarted = store.append(make_fix(1, 0, 3), 5000);
-    ASSERT_TRUE(restarted.has_value());
-    EXPECT_NE(restarted->track_id, before->current_track_id);
-    const auto next = store.append(make_fix(1, 0, 4), 5001);
-    ASSERT_TRUE(next.has_value());
-    EXPECT_EQ(next->track_id, restarted->track_id);
-
+    for (std::uint32_t seq : {100u, 200u, 600u, 700u}) ASSERT_TRUE(store.append(make_fix(1, 0, seq), 1000 + seq));
+    Fix late = make_fix(1, 0, 300);
+    late.recording = true;  // older than the newest fix: must not rewrite the present
+    const auto a = store.append(late, 5000);
+    const auto b = store.append(make_fix(1, 0, 400), 5001);
+    ASSERT_TRUE(a && b);
     const auto tracks = store.tracks_of_node(1);
-    ASSERT_EQ(tracks.size(), 2u);
-    EXPECT_EQ(tracks[0].fix_count, 5);
-    EXPECT_EQ(tracks[1].fix_count, 2);
-    EXPECT_EQ(store.node(1)->current_track_id, restarted->track_id);
+    ASSERT_EQ(tracks.size(), 1u);
+    EXPECT_EQ(a->track_id, tracks[0].id);
+    EXPECT_FALSE(tracks[0].recording);
+    EXPECT_FALSE(store.node(1)->recording);
+    EXPECT_EQ(tracks[0].last_ms, 5001);
+    std::vector<std::uint32_t> seqs;
+    for (const auto& f : store.fixes_of_track(tracks[0].id)) seqs.push_back(f.fix.seq);
+    EXPECT_EQ(seqs, (std::vector<std::uint32_t>{100, 200, 300, 400, 600, 700}));
+}
+
+TEST_F(StoreTest, LateFixesOfAnOlderNodeTrackGoToThatTrack) {
+    // A restarted node starts a new node track (t_10ms restarts at 0); fixes of the track
+    // before, re-sent after the restart, still go to the old track.
+    Store store(db_path_);
+    const auto old_track = store.append(make_fix(1, 4, 5000), 1000);
+    const auto new_track = store.append(make_fix(1, 5, 0), 2000);
+    const auto late = store.append(make_fix(1, 4, 5100), 3000);
+    ASSERT_TRUE(old_track && new_track && late);
+    EXPECT_NE(old_track->track_id, new_track->track_id);
+    EXPECT_EQ(late->track_id, old_track->track_id);
+    EXPECT_EQ(store.tracks_of_node(1).size(), 2u);
+    EXPECT_EQ(store.node(1)->current_track_id, new_track->track_id);
+    // And the old track's seq 5000 is still recognised as a duplicate.
+    EXPECT_FALSE(store.append(make_fix(1, 4, 5000), 4000));
 }
 
 TEST_F(StoreTest, DuplicateFixIgnoredAndCountedOnce) {
@@ -270,18 +283,6 @@ TEST_F(StoreTest, DuplicateFixIgnoredAndCountedOnce) {
     const auto fixes = store.fixes_of_track(track->id);
     ASSERT_EQ(fixes.size(), 2u);
     EXPECT_EQ(fixes[0].received_ms, 1000);  // the first copy is the one kept
-}
-
-TEST_F(StoreTest, DuplicateRuleWinsOverRestartOnCollidingSeq) {
-    // Documents the accepted ambiguity (see Store::append): a restarted node whose seq equals
-    // one already stored in the newest track with the same node track is taken for a
-    // duplicate; the first seq past what is stored is recognised as a restart.
-    Store store(db_path_);
-    ASSERT_TRUE(store.append(make_fix(1, 0, 0), 1000));
-    ASSERT_TRUE(store.append(make_fix(1, 0, 1), 1001));
-    ASSERT_TRUE(store.append(make_fix(1, 0, 2), 1002));
-    EXPECT_FALSE(store.append(make_fix(1, 0, 0), 2000).has_value());
-    EXPECT_EQ(store.tracks_of_node(1).size(), 1u);
 }
 
 TEST_F(StoreTest, TwoNodesKeptApart) {
@@ -348,7 +349,7 @@ TEST_F(StoreTest, ReopenKeepsDataAndVersion) {
     }
     {
         RawDb raw(db_path_);
-        EXPECT_EQ(raw.text("PRAGMA user_version"), "1");
+        EXPECT_EQ(raw.text("PRAGMA user_version"), std::to_string(Store::kSchemaVersion));
     }
     Store store(db_path_);
     EXPECT_EQ(store.fix_count(), 1);
@@ -497,6 +498,191 @@ TEST_F(StoreTest, MoveKeepsTheConnection) {
     ASSERT_TRUE(c.append(make_fix(1, 0, 1), 2));
     EXPECT_EQ(c.fix_count(), 2);
     EXPECT_THROW(b.nodes(), StoreError);  // NOLINT(bugprone-use-after-move)
+}
+
+TEST_F(StoreTest, BatchStoresFixesAndTheCounterTogether) {
+    Store store(db_path_);
+    EXPECT_FALSE(store.last_uplink_counter(4));
+    std::vector<Fix> fixes = {make_fix(4, 1, 100), make_fix(4, 1, 200), make_fix(4, 1, 300)};
+    fixes[2].recording = true;
+    BatchResult r = store.accept_batch(4, 70000, fixes, 1000);
+    EXPECT_EQ(r.stored.size(), 3u);
+    EXPECT_EQ(r.duplicates, 0u);
+    EXPECT_EQ(store.last_uplink_counter(4), 70000u);
+    EXPECT_TRUE(store.node(4)->recording);
+    // Re-sent with one new fix: only that one is stored.
+    fixes.push_back(make_fix(4, 1, 400));
+    r = store.accept_batch(4, 70001, fixes, 2000);
+    ASSERT_EQ(r.stored.size(), 1u);
+    EXPECT_EQ(r.stored[0].fix.seq, 400u);
+    EXPECT_EQ(r.duplicates, 3u);
+    EXPECT_EQ(store.fix_count(), 4);
+    EXPECT_EQ(store.last_uplink_counter(4), 70001u);
+    EXPECT_EQ(store.node(4)->last_seen_ms, 2000);
+
+    // A fix of another node in the frame is a programming error; nothing is written.
+    const std::vector<Fix> mixed = {make_fix(4, 1, 500), make_fix(6, 1, 500)};
+    EXPECT_THROW(store.accept_batch(4, 70002, mixed, 3000), std::invalid_argument);
+    EXPECT_EQ(store.last_uplink_counter(4), 70001u);
+    EXPECT_EQ(store.fix_count(), 4);
+}
+
+TEST_F(StoreTest, FramesWithoutFixesMoveTheCounterAndCreateTheNode) {
+    Store store(db_path_);
+    store.accept_frame(9, 5, 1000, true);
+    auto node = store.node(9);
+    ASSERT_TRUE(node);
+    EXPECT_TRUE(node->recording);
+    EXPECT_EQ(node->fix_count, 0);
+    EXPECT_EQ(node->current_track_id, 0);
+    EXPECT_EQ(store.last_uplink_counter(9), 5u);
+    store.accept_frame(9, 6, 2000);  // an ack: no recording state
+    EXPECT_TRUE(store.node(9)->recording);
+    EXPECT_EQ(store.node(9)->last_seen_ms, 2000);
+    store.accept_frame(9, 7, 3000, false);
+    EXPECT_FALSE(store.node(9)->recording);
+    EXPECT_EQ(store.last_uplink_counter(9), 7u);
+}
+
+TEST_F(StoreTest, CountersSurviveReopen) {
+    {
+        Store store(db_path_);
+        store.accept_frame(2, 4'000'000'000u, 1000);
+        EXPECT_EQ(store.take_downlink_counter(2), 0u);
+        EXPECT_EQ(store.take_downlink_counter(2), 1u);
+        EXPECT_EQ(store.take_command_seq(2), 1u);
+        EXPECT_EQ(store.take_command_seq(2), 2u);
+    }
+    Store store(db_path_);
+    EXPECT_EQ(store.last_uplink_counter(2), 4'000'000'000u);
+    EXPECT_EQ(store.take_downlink_counter(2), 2u);
+    EXPECT_EQ(store.last_command_seq(2), 2u);
+    store.note_command_seq(2, 1);  // lower: no change
+    EXPECT_EQ(store.last_command_seq(2), 2u);
+    store.note_command_seq(2, 30);
+    EXPECT_EQ(store.take_command_seq(2), 31u);
+    // Unknown nodes have no counters to hand out.
+    EXPECT_THROW(store.take_downlink_counter(3), StoreError);
+    EXPECT_THROW(store.take_command_seq(3), StoreError);
+    EXPECT_EQ(store.last_command_seq(3), 0u);
+    EXPECT_FALSE(store.last_uplink_counter(3));
+}
+
+TEST_F(StoreTest, ExhaustedDownlinkCounterIsRefused) {
+    Store store(db_path_);
+    store.accept_frame(2, 1, 1000);
+    {
+        RawDb raw(db_path_);
+        raw.exec("UPDATE nodes SET next_downlink_counter = 4294967295 WHERE id = 2");
+    }
+    EXPECT_EQ(store.take_downlink_counter(2), 4294967295u);
+    EXPECT_THROW(store.take_downlink_counter(2), StoreError);
+}
+
+TEST_F(StoreTest, SchemaVersion1DatabaseMigratesKeepingEverything) {
+    // A database written by the gateway before wire v1 (schema 1, verbatim).
+    {
+        RawDb raw(db_path_);
+        raw.exec(R"sql(
+CREATE TABLE nodes (
+    id            INTEGER PRIMARY KEY,
+    first_seen_ms INTEGER NOT NULL,
+    last_seen_ms  INTEGER NOT NULL,
+    recording     INTEGER NOT NULL DEFAULT 0
+);
+CREATE TABLE tracks (
+    id         INTEGER PRIMARY KEY AUTOINCREMENT,
+    node_id    INTEGER NOT NULL REFERENCES nodes(id),
+    node_track INTEGER NOT NULL,
+    started_ms INTEGER NOT NULL,
+    last_ms    INTEGER NOT NULL,
+    recording  INTEGER NOT NULL DEFAULT 0
+);
+CREATE INDEX tracks_by_node ON tracks(node_id, id);
+CREATE TABLE fixes (
+    track_id    INTEGER NOT NULL REFERENCES tracks(id),
+    seq         INTEGER NOT NULL,
+    t_s         REAL,
+    x  REAL, y  REAL, z  REAL,
+    vx REAL, vy REAL, vz REAL,
+    qw REAL, qx REAL, qy REAL, qz REAL,
+    stationary  INTEGER NOT NULL,
+    recording   INTEGER NOT NULL,
+    received_ms INTEGER NOT NULL,
+    PRIMARY KEY (track_id, seq)
+) WITHOUT ROWID;
+INSERT INTO nodes VALUES (1, 100, 900, 1), (2, 150, 950, 0);
+INSERT INTO tracks (node_id, node_track, started_ms, last_ms, recording) VALUES (1, 0, 100, 800, 0), (1, 1, 810, 900, 1),
+    (2, 0, 150, 950, 0);
+INSERT INTO fixes VALUES (1, 0, 0.0, 1, 2, 3, 0, 0, 0, 1, 0, 0, 0, 0, 0, 100),
+    (1, 1, 1.0, 1.5, 2, 3, 0.5, 0, 0, 1, 0, 0, 0, 1, 0, 200),
+    (2, 0, 0.0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 810),
+    (3, 7, 3.5, -4, 5.25, 0, 0, 0, 0, 0.5, 0.5, 0.5, 0.5, 0, 0, 950);
+PRAGMA user_version = 1;
+)sql");
+    }
+    Store store(db_path_);
+    {
+        RawDb raw(db_path_);
+        EXPECT_EQ(raw.text("PRAGMA user_version"), std::to_string(Store::kSchemaVersion));
+        EXPECT_EQ(raw.text("SELECT count(*) FROM fixes"), "4");
+        EXPECT_EQ(raw.text("SELECT group_concat(id) FROM (SELECT id FROM tracks ORDER BY id)"), "1,2,3");
+        EXPECT_EQ(raw.text("SELECT coalesce(last_uplink_counter, 'null') || ',' || next_downlink_counter || ','"
+                           " || last_command_seq FROM nodes WHERE id = 1"),
+                  "null,0,0");
+    }
+    EXPECT_EQ(store.fix_count(), 4);
+    const auto nodes = store.nodes();
+    ASSERT_EQ(nodes.size(), 2u);
+    EXPECT_EQ(nodes[0].first_seen_ms, 100);
+    EXPECT_EQ(nodes[0].last_seen_ms, 900);
+    EXPECT_TRUE(nodes[0].recording);
+    EXPECT_EQ(nodes[0].current_track_id, 2);
+    EXPECT_EQ(nodes[0].fix_count, 3);
+    EXPECT_EQ(nodes[1].fix_count, 1);
+    const auto fixes = store.fixes_of_track(1);
+    ASSERT_EQ(fixes.size(), 2u);
+    EXPECT_EQ(fixes[1].fix.pos_m.x(), 1.5);
+    EXPECT_EQ(fixes[1].fix.vel_mps.x(), 0.5);
+    EXPECT_TRUE(fixes[1].fix.stationary);
+    EXPECT_EQ(fixes[1].received_ms, 200);
+    const auto t3 = store.fixes_of_track(3);
+    ASSERT_EQ(t3.size(), 1u);
+    EXPECT_EQ(t3[0].fix.q_body_to_enu.w(), 0.5);
+    EXPECT_EQ(t3[0].fix.pos_m.y(), 5.25);
+
+    // Nodes from before v1 have no counter yet (first contact) and number commands from 1.
+    EXPECT_FALSE(store.last_uplink_counter(1));
+    EXPECT_EQ(store.take_command_seq(1), 1u);
+    EXPECT_EQ(store.take_downlink_counter(2), 0u);
+    // New fixes of an old node track continue that track.
+    const auto more = store.append(make_fix(1, 1, 1), 1000);
+    ASSERT_TRUE(more);
+    EXPECT_EQ(more->track_id, 2);
+}
+
+TEST_F(StoreTest, AFailedMigrationLeavesTheOldSchema) {
+    // A schema-1 database that cannot take the new columns (here: one is already there, as a
+    // hand-edited file might have it) stays at version 1, untouched.
+    {
+        RawDb raw(db_path_);
+        raw.exec("CREATE TABLE nodes (id INTEGER PRIMARY KEY, first_seen_ms INTEGER NOT NULL, last_seen_ms INTEGER"
+                 " NOT NULL, recording INTEGER NOT NULL DEFAULT 0, last_command_seq INTEGER);"
+                 "CREATE TABLE tracks (id INTEGER PRIMARY KEY AUTOINCREMENT, node_id INTEGER, node_track INTEGER,"
+                 " started_ms INTEGER, last_ms INTEGER, recording INTEGER);"
+                 "CREATE TABLE fixes (track_id INTEGER, seq INTEGER);"
+                 "INSERT INTO nodes VALUES (1, 1, 2, 0, NULL); PRAGMA user_version = 1;");
+    }
+    try {
+        Store store(db_path_);
+        FAIL() << "migrated a database whose nodes table already has last_command_seq";
+    } catch (const StoreError& e) {
+        EXPECT_NE(std::string(e.what()).find(db_path_.string()), std::string::npos) << e.what();
+    }
+    RawDb raw(db_path_);
+    EXPECT_EQ(raw.text("PRAGMA user_version"), "1");
+    EXPECT_EQ(raw.text("SELECT count(*) FROM pragma_table_info('nodes') WHERE name = 'last_uplink_counter'"), "0");
+    EXPECT_EQ(raw.text("SELECT count(*) FROM nodes"), "1");
 }
 
 }  // namespace

@@ -1,0 +1,24 @@
+#pragma once
+// `reckon-gateway serve --keys DIR`: every *.json file in DIR is a node key file (keygen's
+// output) the gateway trusts.
+
+#include "common/wire/v1_verifier.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace reckon::gateway {
+
+/// A key directory the gateway must not start with; what() names the file, never a key.
+struct KeyDirectoryError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+/// Reads every *.json entry of `dir` (other names are ignored) as a key file: it must be a
+/// regular file (a symlink to one is followed) that only its owner may read or write
+/// (wire::key_file_permission_problem) and that wire::parse_key_file accepts; two files may not
+/// name the same node. Any failure throws KeyDirectoryError naming the file. An empty directory
+/// gives an empty table (the caller warns). The keys' last_counter are left empty.
+wire::v1::KeyTable load_key_directory(const std::filesystem::path& dir);
+
+}  // namespace reckon::gateway
