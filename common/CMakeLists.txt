@@ -24,8 +24,6 @@ add_library(reckon_common
   fusion/madgwick.cpp
   fusion/registrations.cpp
   fusion/registry.cpp
-  wire/crc16.cpp
-  wire/frames.cpp
   wire/lora_airtime.cpp
   wire/wire_error.cpp
 )

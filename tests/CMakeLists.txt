@@ -14,7 +14,6 @@ add_executable(reckon_common_tests
   ${RECKON_MODULE_TEST_SOURCES}
   common/estimator_properties_test.cpp
   common/experiment_study_test.cpp
-  common/frames_test.cpp
   common/host_port_test.cpp
   common/json_fields_test.cpp
   common/madgwick_test.cpp
@@ -40,10 +39,14 @@ add_executable(reckon_gateway_tests
   gateway/command_book_test.cpp
   gateway/fuse_command_test.cpp
   gateway/keygen_command_test.cpp
+  gateway/gateway_app_test.cpp
   gateway/gateway_config_test.cpp
   gateway/navigate_command_test.cpp
   gateway/ingest_test.cpp
+  gateway/key_directory_test.cpp
+  gateway/receipt_window_test.cpp
   gateway/router_test.cpp
+  gateway/serve_command_test.cpp
   gateway/simulate_command_test.cpp
   gateway/static_files_test.cpp
   gateway/store_test.cpp
@@ -54,9 +57,14 @@ reckon_set_warnings(reckon_gateway_tests)
 gtest_discover_tests(reckon_gateway_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(reckon_node_tests
+  node/fix_journal_test.cpp
   node/http_routes_test.cpp
   node/imu_fault_test.cpp
   node/live_calibration_test.cpp
+  node/node_app_test.cpp
+  node/node_key_test.cpp
+  node/node_state_test.cpp
+  node/run_flags_test.cpp
   node/probe_test.cpp
   node/node_config_test.cpp
   node/recorder_test.cpp

@@ -10,7 +10,7 @@
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
+import { execFileSync, spawn } from 'node:child_process';
 import { constants as fsc } from 'node:fs';
 import { access, mkdtemp, mkdir, rm } from 'node:fs/promises';
 import os from 'node:os';
@@ -130,8 +130,14 @@ before(async () => {
   tmp = await mkdtemp(path.join(os.tmpdir(), 'reckon-browser-'));
 
   try {
+    // The nodes' keys, provisioned as an operator does: one keygen per node, the gateway trusting the directory.
+    const keys = path.join(tmp, 'keys');
+    await mkdir(keys);
+    for (const id of [1, 2]) {
+      execFileSync(gatewayBin, ['keygen', '--node-id', String(id), '--output', path.join(keys, `node-${id}.json`)]);
+    }
     const gw = startProcess('gateway', gatewayBin, ['serve', '--http', '127.0.0.1:0', '--air', '127.0.0.1:0',
-      '--db', path.join(tmp, 'gw.db'), '--web', path.join(REPO, 'web')]);
+      '--db', path.join(tmp, 'gw.db'), '--web', path.join(REPO, 'web'), '--keys', keys]);
     const m = await waitForOutput(gw, LISTEN_RE, 10000);
     base = `http://${m[1]}:${m[2]}`;
     airPort = Number(m[4]);
@@ -140,7 +146,8 @@ before(async () => {
       await mkdir(logDir);
       startProcess(`node ${id}`, nodeBin, ['run', '--air', `127.0.0.1:${airPort}`, '--imu', 'sim:square-4',
         '--node-id', String(id), '--http', '127.0.0.1:0', '--token', 'secret', '--fix-rate', '5', '--log-dir', logDir,
-        '--seed', String(id)]);   // different noise, so the two tracks do not hide each other
+        '--seed', String(id),   // different noise, so the two tracks do not hide each other
+        '--key', path.join(keys, `node-${id}.json`), '--region', 'none', '--status-interval', '2']);
     }
 
     context = await chromium.launchPersistentContext(path.join(tmp, 'chromium-profile'), {

@@ -3,6 +3,7 @@ include(GoogleTest)
 # End-to-end tests: start the real reckon-gateway and reckon-node binaries, talk to them over
 # loopback (the virtual air through emulated radios, REST, WebSocket) and read the gateway's SQLite file directly.
 add_executable(reckon_integration_tests
+  air_relay.cpp
   http_client.cpp
   process.cpp
   system_test.cpp
@@ -27,5 +28,5 @@ add_dependencies(reckon_integration_tests reckon-gateway reckon-node)
 reckon_set_warnings(reckon_integration_tests)
 gtest_discover_tests(reckon_integration_tests
   DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 120 LABELS integration
+  PROPERTIES TIMEOUT 240 LABELS integration  # the store-and-forward test cuts the air for 60 s
 )

@@ -2,7 +2,12 @@
 // on loopback with ports chosen by the kernel, observed only from the outside (stdout, REST,
 // WebSocket, the UDP "virtual air" and the SQLite file), the way an operator would see them.
 
-#include "common/wire/frames.hpp"
+#include "common/wire/key_file.hpp"
+#include "common/wire/v1_frame.hpp"
+#include "common/wire/v1_messages.hpp"
+#include "common/wire/v1_position.hpp"
+#include "common/wire/v1_verifier.hpp"
+#include "tests/integration/air_relay.hpp"
 #include "tests/integration/http_client.hpp"
 #include "tests/integration/process.hpp"
 
@@ -188,16 +193,18 @@ private:
     sqlite3* db_ = nullptr;
 };
 
-// A hand-made fix as a node would send it; the values are exact in the wire's fixed point.
-reckon::wire::FixFrame make_fix(std::uint16_t node, std::uint16_t track, std::uint32_t seq, double x, double y) {
-    reckon::wire::FixFrame f;
-    f.fix.node_id = node;
-    f.fix.track_id = track;
-    f.fix.seq = seq;
-    f.fix.t_s = 12.5;
-    f.fix.pos_m = Eigen::Vector3d(x, y, 0.25);
-    f.fix.vel_mps = Eigen::Vector3d(0.5, 0.0, 0.0);
-    return f;
+// A hand-made batch as a node would send it; the values are exact at the wire's resolution.
+reckon::wire::v1::PositionBatch make_batch(std::uint16_t track, std::uint32_t t_10ms, std::int32_t x_cm, std::int32_t y_cm) {
+    reckon::wire::v1::PositionBatch b;
+    b.track_id = track;
+    b.fixes.push_back({t_10ms, x_cm, y_cm, 25, 0, false});
+    return b;
+}
+
+std::vector<std::uint8_t> sealed_batch(std::uint16_t node, std::uint32_t counter, const reckon::wire::AesKey& key,
+                                       const reckon::wire::v1::PositionBatch& b) {
+    return reckon::wire::v1::seal_frame(reckon::wire::v1::FrameType::position_batch, node, counter,
+                                        reckon::wire::v1::encode_position_batch(b), key);
 }
 
 // A radio of our own on the virtual air, with the gateway's in range: an emulated SX1276 run by
@@ -222,6 +229,22 @@ private:
 // that each one shut down cleanly on SIGTERM.
 class SystemTest : public ::testing::Test {
 protected:
+    // Every test's gateway trusts the keys of nodes 1..4 (and 77, the hand-made frames' node),
+    // provisioned as an operator would: with `reckon-gateway keygen`, one file per node.
+    void SetUp() override {
+        fs::create_directories(keys_dir());
+        for (const int id : {1, 2, 3, 4, 77}) {
+            const auto r = run_to_completion({kGatewayBin, "keygen", "--node-id", std::to_string(id), "--output",
+                                              key_file(id).string()},
+                                             tmp("keygen-" + std::to_string(id)));
+            ASSERT_TRUE(r.status.exited && r.status.code == 0) << r.err;
+        }
+    }
+
+    fs::path keys_dir() const { return tmp("keys"); }
+    fs::path key_file(int id) const { return keys_dir() / ("node-" + std::to_string(id) + ".json"); }
+    reckon::wire::AesKey key_of(int id) const { return reckon::wire::parse_key_file(read_file(key_file(id))).key; }
+
     void TearDown() override {
         // Nodes first (started after the gateway), so the gateway sees no traffic while it stops.
         for (auto it = processes_.rbegin(); it != processes_.rend(); ++it) {
@@ -241,9 +264,9 @@ protected:
         return *processes_.back();
     }
 
-    GatewayHandle start_gateway(const fs::path& db) {
-        Process& p = spawn({kGatewayBin, "serve", "--http", "127.0.0.1:0", "--air", "127.0.0.1:0", "--db",
-                            db.string(), "--web", kWebDir},
+    GatewayHandle start_gateway(const fs::path& db, std::uint16_t air_port = 0) {
+        Process& p = spawn({kGatewayBin, "serve", "--http", "127.0.0.1:0", "--air", "127.0.0.1:" + std::to_string(air_port), "--db",
+                            db.string(), "--web", kWebDir, "--keys", keys_dir().string()},
                            "gateway-" + std::to_string(++gateways_started_));
         const auto line = p.wait_for_line("reckon-gateway listening", kStartTimeout);
         if (!line) throw std::runtime_error("gateway did not report its ports: " + p.describe());
@@ -253,12 +276,17 @@ protected:
     }
     GatewayHandle start_gateway() { return start_gateway(tmp("gw.db")); }
 
-    NodeHandle start_node(int id, std::uint16_t air_port) {
+    // Without a duty-cycle limit (--region none) the node sends a frame per fix and the tests
+    // see fixes at once; StoreAndForward... and DutyCycle... run the EU868 default.
+    NodeHandle start_node(int id, std::uint16_t air_port, std::vector<std::string> extra = {"--region", "none"},
+                          const std::string& fix_rate = "2") {
         const fs::path log_dir = tmp("node-" + std::to_string(id) + "-logs");
-        Process& p = spawn({kNodeBin, "run", "--air", "127.0.0.1:" + std::to_string(air_port), "--imu",
-                            "sim:square-4", "--node-id", std::to_string(id), "--http", "127.0.0.1:0", "--token",
-                            "secret", "--fix-rate", "2", "--log-dir", log_dir.string()},
-                           "node-" + std::to_string(id));
+        std::vector<std::string> argv = {kNodeBin, "run", "--air", "127.0.0.1:" + std::to_string(air_port), "--imu",
+                                         "sim:square-4", "--node-id", std::to_string(id), "--http", "127.0.0.1:0",
+                                         "--token", "secret", "--fix-rate", fix_rate, "--log-dir", log_dir.string(),
+                                         "--key", key_file(id).string(), "--status-interval", "2"};
+        argv.insert(argv.end(), extra.begin(), extra.end());
+        Process& p = spawn(std::move(argv), "node-" + std::to_string(id) + "-" + std::to_string(++nodes_started_));
         const auto line = p.wait_for_line("reckon-node " + std::to_string(id) + " listening", kStartTimeout);
         if (!line) throw std::runtime_error("node did not report its port: " + p.describe());
         static const std::regex re(R"(http=127\.0\.0\.1:(\d+))");
@@ -270,6 +298,7 @@ protected:
     TempDir tmp_;  // declared first: removed only after every process has been stopped
     std::vector<std::unique_ptr<Process>> processes_;
     int gateways_started_ = 0;
+    int nodes_started_ = 0;
 };
 
 // --- Two nodes, one gateway: fixes flow into REST and into the database ---------------------
@@ -297,9 +326,10 @@ TEST_F(SystemTest, TwoNodesFixesReachRestAndDatabase) {
     const json stats = get_json(gw.http, "/api/stats");
     EXPECT_GT(stats.at("frames_received").get<std::int64_t>(), 0) << stats.dump();
     EXPECT_EQ(stats.at("frames_rejected").get<std::int64_t>(), 0) << stats.dump();
+    for (const char* reason : {"mic", "replay", "unknown_node", "malformed"})
+        EXPECT_EQ(stats.at("rejected_by_reason").at(reason).get<std::int64_t>(), 0) << reason << ": " << stats.dump();
     EXPECT_GT(stats.at("fixes_stored").get<std::int64_t>(), 0) << stats.dump();
-    EXPECT_GE(stats.at("frames_received").get<std::int64_t>(), stats.at("fixes_stored").get<std::int64_t>())
-        << "every stored fix arrived as a frame: " << stats.dump();
+    EXPECT_GT(stats.at("payload_bytes").get<std::int64_t>(), 0) << stats.dump();
 
     for (const int id : {1, 2}) {
         const json tracks = get_json(gw.http, "/api/nodes/" + std::to_string(id) + "/tracks");
@@ -475,15 +505,16 @@ TEST_F(SystemTest, NodeHttpTriggerRequiresBearerToken) {
     ASSERT_FALSE(listener.transceiver().start_receive()) << listener.driver().last_error();
     const auto node = start_node(4, listener.air()->port());
 
-    reckon::wire::FixFrame heard;
+    reckon::wire::v1::KeyTable keys;
+    keys[4] = {key_of(4), std::nullopt};
     EXPECT_TRUE(eventually(
         [&] {
             std::optional<reckon::hw::LoraPacket> p;
-            if (listener.transceiver().receive(10ms, p) || !p) return false;
-            return !p->crc_error && !reckon::wire::decode_fix(p->bytes, heard) && heard.fix.node_id == 4;
+            if (listener.transceiver().receive(10ms, p) || !p || p->crc_error) return false;
+            return reckon::wire::v1::verify_frame(p->bytes, reckon::wire::v1::Direction::uplink, keys).accepted;
         },
         5s, 1ms))
-        << "the node should send valid fix frames carrying its id";
+        << "the node should send v1 frames authenticated with its key";
 
     const json before = get_json(node.http, "/api/status");
     EXPECT_EQ(before.value("node_id", 0), 4) << before.dump();
@@ -518,42 +549,44 @@ TEST_F(SystemTest, NodeHttpTriggerRequiresBearerToken) {
 
 // --- What the gateway does with frames it should not trust -----------------------------------
 
-TEST_F(SystemTest, CorruptFramesAreRejectedAndDuplicatesStoredOnce) {
+TEST_F(SystemTest, UntrustedFramesAreRejectedByReasonAndDuplicatesStoredOnce) {
     const auto gw = start_gateway();  // no nodes: every frame on air is one of ours
     AirSender sender(gw.air);
-    const auto stat = [&](const char* key) { return get_json(gw.http, "/api/stats").at(key).get<std::int64_t>(); };
+    const auto stats = [&] { return get_json(gw.http, "/api/stats"); };
+    const auto rejected = [&](const char* reason) { return stats().at("rejected_by_reason").at(reason).get<std::int64_t>(); };
     const auto received_at_least = [&](std::int64_t n) {
-        return eventually([&] { return stat("frames_received") >= n; }, 5s, 20ms);
+        return eventually([&] { return stats().at("frames_received").get<std::int64_t>() >= n; }, 5s, 20ms);
     };
+    const reckon::wire::AesKey key = key_of(77);
 
-    const auto valid = reckon::wire::encode_fix(make_fix(77, 1, 42, 1.5, -2.25));
-    std::mt19937 rng(1234);  // fixed seed: the same "garbage" every run, so no 1-in-65536 flake
+    const auto valid = sealed_batch(77, 1000, key, make_batch(1, 4200, 150, -225));
+    std::mt19937 rng(1234);  // fixed seed: the same "garbage" every run
     std::vector<std::uint8_t> garbage(17);
     for (auto& b : garbage) b = static_cast<std::uint8_t>(rng());
-    std::array<std::uint8_t, reckon::wire::kFixFrameSize> garbage_full{};
-    for (auto& b : garbage_full) b = static_cast<std::uint8_t>(rng());
-    garbage_full[0] = valid[0];  // right header, so it is the CRC that has to catch it
+    garbage[0] = 0x01;  // a v0 header: an old or foreign format
     auto flipped = valid;
-    flipped[12] ^= 0xFF;  // inside the position: only the CRC can tell
-    const std::span<const std::uint8_t> truncated(valid.data(), valid.size() - 1);
-    auto node_zero = make_fix(0, 1, 1, 0, 0);
-    const auto reserved = reckon::wire::encode_fix(node_zero);
+    flipped[6] ^= 0x01;  // inside the position: only the MIC can tell
+    const std::vector<std::uint8_t> truncated(valid.begin(), valid.begin() + 5);
+    reckon::wire::AesKey stranger_key{};
+    stranger_key.fill(0x5A);
+    const auto stranger = sealed_batch(99, 1, stranger_key, make_batch(1, 100, 0, 0));   // no key file for 99
+    const auto wrong_key = sealed_batch(77, 1001, stranger_key, make_batch(1, 100, 0, 0));  // 77's id, not its key
 
-    sender.send(garbage);
-    sender.send(garbage_full);
-    sender.send(flipped);
-    sender.send(truncated);
-    sender.send(reserved);
-    ASSERT_TRUE(received_at_least(5)) << get_json(gw.http, "/api/stats").dump();
-    json stats = get_json(gw.http, "/api/stats");
-    EXPECT_EQ(stats.at("frames_received").get<std::int64_t>(), 5) << stats.dump();
-    EXPECT_EQ(stats.at("frames_rejected").get<std::int64_t>(), 5) << stats.dump();
-    EXPECT_EQ(stats.at("fixes_stored").get<std::int64_t>(), 0) << stats.dump();
+    for (const auto& f : {garbage, flipped, truncated, stranger, wrong_key}) sender.send(f);
+    ASSERT_TRUE(received_at_least(5)) << stats().dump();
+    json st = stats();
+    EXPECT_EQ(st.at("frames_rejected").get<std::int64_t>(), 5) << st.dump();
+    EXPECT_EQ(st["rejected_by_reason"]["malformed"].get<std::int64_t>(), 2) << st.dump();  // v0 header, truncated
+    EXPECT_EQ(st["rejected_by_reason"]["mic"].get<std::int64_t>(), 2) << st.dump();        // flipped, wrong key
+    EXPECT_EQ(st["rejected_by_reason"]["unknown_node"].get<std::int64_t>(), 1) << st.dump();
+    EXPECT_EQ(st["rejected_by_reason"]["replay"].get<std::int64_t>(), 0) << st.dump();
+    EXPECT_EQ(st.at("fixes_stored").get<std::int64_t>(), 0) << st.dump();
+    const auto bytes_sent = garbage.size() + flipped.size() + truncated.size() + stranger.size() + wrong_key.size();
+    EXPECT_EQ(st.at("payload_bytes").get<std::size_t>(), bytes_sent) << st.dump();
     EXPECT_EQ(get_json(gw.http, "/api/nodes"), json::array()) << "no node may come from a rejected frame";
 
     sender.send(valid);
-    ASSERT_TRUE(eventually([&] { return stat("fixes_stored") == 1; }, 5s, 20ms))
-        << get_json(gw.http, "/api/stats").dump();
+    ASSERT_TRUE(eventually([&] { return stats().at("fixes_stored").get<std::int64_t>() == 1; }, 5s, 20ms)) << stats().dump();
     const json nodes = get_json(gw.http, "/api/nodes");
     ASSERT_EQ(nodes.size(), 1u) << nodes.dump();
     EXPECT_EQ(nodes[0].at("id").get<int>(), 77) << nodes.dump();
@@ -561,23 +594,29 @@ TEST_F(SystemTest, CorruptFramesAreRejectedAndDuplicatesStoredOnce) {
     ASSERT_EQ(tracks.size(), 1u) << tracks.dump();
     const json fixes = get_json(gw.http, "/api/tracks/" + std::to_string(tracks[0].at("id").get<int>()) + "/fixes");
     ASSERT_EQ(fixes.size(), 1u) << fixes.dump();
-    EXPECT_EQ(fixes[0].at("seq").get<int>(), 42);
+    EXPECT_EQ(fixes[0].at("seq").get<int>(), 4200);  // v1: the fix's time in 10 ms ticks
     EXPECT_DOUBLE_EQ(fixes[0].at("x").get<double>(), 1.5);
     EXPECT_DOUBLE_EQ(fixes[0].at("y").get<double>(), -2.25);
 
-    // The same frame heard twice (a retransmission) is counted, not stored.
-    const auto duplicates_before = stat("duplicates");
+    // The same frame heard again (a second gateway's copy, a retry, or an attacker's recording)
+    // is a replay: counted, not stored.
     sender.send(valid);
-    ASSERT_TRUE(received_at_least(7)) << get_json(gw.http, "/api/stats").dump();
-    stats = get_json(gw.http, "/api/stats");
-    EXPECT_EQ(stats.at("fixes_stored").get<std::int64_t>(), 1) << stats.dump();
-    EXPECT_EQ(stats.at("duplicates").get<std::int64_t>(), duplicates_before + 1) << stats.dump();
-    EXPECT_EQ(stats.at("frames_rejected").get<std::int64_t>(), 5) << stats.dump();
+    ASSERT_TRUE(eventually([&] { return rejected("replay") == 1; }, 5s, 20ms)) << stats().dump();
+    st = stats();
+    EXPECT_EQ(st.at("fixes_stored").get<std::int64_t>(), 1) << st.dump();
+    EXPECT_EQ(st.at("duplicate_frames").get<std::int64_t>(), 1) << st.dump();
+    // An authentic frame from further back: a replay too, though no copy of it was ever accepted.
+    sender.send(sealed_batch(77, 999, key, make_batch(1, 4100, 0, 0)));
+    ASSERT_TRUE(eventually([&] { return rejected("replay") == 2; }, 5s, 20ms)) << stats().dump();
+    EXPECT_EQ(stats().at("fixes_stored").get<std::int64_t>(), 1);
 
-    // And the next fix of the node is stored again: duplicates do not block the track.
-    sender.send(reckon::wire::encode_fix(make_fix(77, 1, 43, 1.75, -2.0)));
-    EXPECT_TRUE(eventually([&] { return stat("fixes_stored") == 2; }, 5s, 20ms))
-        << get_json(gw.http, "/api/stats").dump();
+    // The node's next frame is stored again; a fix re-sent in it (store-and-forward) only once.
+    reckon::wire::v1::PositionBatch next = make_batch(1, 4200, 150, -225);
+    next.fixes.push_back({4250, 175, -200, 25, 0, false});
+    sender.send(sealed_batch(77, 1002, key, next));
+    ASSERT_TRUE(eventually([&] { return stats().at("fixes_stored").get<std::int64_t>() == 2; }, 5s, 20ms)) << stats().dump();
+    EXPECT_GE(stats().at("duplicates").get<std::int64_t>(), 1);
+    EXPECT_EQ(get_json(gw.http, "/api/tracks/" + std::to_string(tracks[0].at("id").get<int>()) + "/fixes").size(), 2u);
 }
 
 // --- The database survives a gateway restart -------------------------------------------------
@@ -620,6 +659,107 @@ TEST_F(SystemTest, StoredFixesSurviveGatewayRestart) {
     ASSERT_TRUE(n1.is_object());
     EXPECT_EQ(n1.at("fix_count").get<std::size_t>(), before.size());
     EXPECT_EQ(get_json(gw.http, "/api/stats").at("fixes_stored").get<std::size_t>(), before.size());
+}
+
+// --- Frame counters survive restarts of both sides ------------------------------------------
+
+TEST_F(SystemTest, CountersSurviveRestartsOfNodeAndGateway) {
+    const fs::path db = tmp("gw.db");
+    auto gw = start_gateway(db);
+    const std::uint16_t air = gw.air;
+    auto node = start_node(1, air);
+    const auto stat = [&](const char* key) { return get_json(gw.http, "/api/stats").at(key); };
+    ASSERT_TRUE(eventually([&] { return stat("fixes_stored").get<std::int64_t>() >= 3; }, kSettleTimeout))
+        << get_json(gw.http, "/api/stats").dump();
+    const auto counter_before = get_json(node.http, "/api/status").at("uplink_counter").get<std::int64_t>();
+    ASSERT_TRUE(node.process->stop().clean()) << node.process->describe();
+
+    // The restarted node counts on from where it was (a reused counter would be a replay) and
+    // opens a new track, its clock having started again from zero.
+    node = start_node(1, air);
+    const auto stored_then = stat("fixes_stored").get<std::int64_t>();
+    ASSERT_TRUE(eventually([&] { return stat("fixes_stored").get<std::int64_t>() >= stored_then + 3; }, kSettleTimeout))
+        << get_json(gw.http, "/api/stats").dump();
+    EXPECT_GT(get_json(node.http, "/api/status").at("uplink_counter").get<std::int64_t>(), counter_before);
+    EXPECT_EQ(stat("rejected_by_reason").at("replay").get<std::int64_t>(), 0) << get_json(gw.http, "/api/stats").dump();
+    EXPECT_EQ(stat("rejected_by_reason").at("mic").get<std::int64_t>(), 0) << get_json(gw.http, "/api/stats").dump();
+    EXPECT_GE(get_json(gw.http, "/api/nodes/1/tracks").size(), 2u);
+
+    // A command before the gateway restarts, and one after: the node takes the second only if
+    // the gateway's downlink counter (and command numbering) came back from its database.
+    ASSERT_EQ(http_post(gw.http, "/api/nodes/1/record", R"({"action":"start"})").status, 202);
+    const auto acked = [&](const char* action) {
+        return eventually(
+            [&] {
+                const json n = find_node(get_json(gw.http, "/api/nodes"), 1);
+                return n.is_object() && n["command"].is_object() && n["command"].value("action", "") == action &&
+                       n["command"].value("state", "") == "acked";
+            },
+            kSettleTimeout);
+    };
+    ASSERT_TRUE(acked("start")) << get_json(gw.http, "/api/nodes").dump();
+    ASSERT_TRUE(gw.process->stop().clean()) << gw.process->describe();
+
+    gw = start_gateway(db, air);
+    const auto stored_after_restart = stat("fixes_stored").get<std::int64_t>();
+    ASSERT_TRUE(eventually([&] { return stat("fixes_stored").get<std::int64_t>() >= stored_after_restart + 3; },
+                           kSettleTimeout))
+        << get_json(gw.http, "/api/stats").dump();
+    EXPECT_EQ(stat("rejected_by_reason").at("replay").get<std::int64_t>(), 0) << get_json(gw.http, "/api/stats").dump();
+    ASSERT_EQ(http_post(gw.http, "/api/nodes/1/record", R"({"action":"stop"})").status, 202);
+    ASSERT_TRUE(acked("stop")) << get_json(gw.http, "/api/nodes").dump();
+    EXPECT_TRUE(eventually([&] { return !get_json(node.http, "/api/status").value("recording", true); }, 5s));
+}
+
+// --- Store-and-forward across a radio outage ----------------------------------------------------
+
+TEST_F(SystemTest, StoreAndForwardFillsA60SecondOutageWithEveryFixOnce) {
+    const auto gw = start_gateway();
+    reckon::testing::AirRelay relay(gw.air);
+    // The EU868 duty-cycle default at SF7, one fix a second (what its 1 % sustains): fixes go in
+    // batches of about ten, statuses every 2 s.
+    const auto node = start_node(3, relay.port(), {}, "1");
+    const auto stored = [&] { return get_json(gw.http, "/api/stats").at("fixes_stored").get<std::int64_t>(); };
+    ASSERT_TRUE(eventually([&] { return stored() >= 4; }, 40s)) << get_json(gw.http, "/api/stats").dump();
+
+    relay.set_outage(true);  // under water: nothing either way
+    const auto stored_at_outage = stored();
+    std::this_thread::sleep_for(60s);
+    EXPECT_LE(stored(), stored_at_outage + 0) << "nothing can arrive while the air is cut";
+    const json during = get_json(node.http, "/api/status");
+    EXPECT_EQ(during.value("link", ""), "down") << during.dump();
+    EXPECT_GT(during.value("queue_depth", 0), 40) << during.dump();
+    EXPECT_GT(relay.dropped(), 0u);
+    relay.set_outage(false);
+
+    // The backlog drains while live fixes keep coming; then stop the node and compare.
+    ASSERT_TRUE(eventually(
+        [&] {
+            const json st = get_json(node.http, "/api/status");
+            return st.value("link", "") == "up" && st.value("queue_depth", 1) == 0 && st.value("fixes_unconfirmed", 1) == 0;
+        },
+        90s, 500ms))
+        << get_json(node.http, "/api/status").dump();
+    const json final_status = get_json(node.http, "/api/status");
+    // The node noticed the outage (three unanswered statuses) and kept what it could not send.
+    EXPECT_GT(final_status.value("fixes_backlogged", 0), 40) << final_status.dump();
+    EXPECT_LE(final_status.value("duty_used_s", 1e9), 36.0) << final_status.dump();
+    ASSERT_TRUE(node.process->stop().clean()) << node.process->describe();
+
+    const json tracks = get_json(gw.http, "/api/nodes/3/tracks");
+    ASSERT_EQ(tracks.size(), 1u) << tracks.dump();
+    const json fixes = get_json(gw.http, "/api/tracks/" + std::to_string(tracks[0].at("id").get<int>()) + "/fixes?limit=100000");
+    ASSERT_GT(fixes.size(), 70u) << "at 1 fix/s, over a minute of outage and more";
+    // No holes and no duplicates: every second of the node's time exactly once, in order.
+    std::int64_t first = fixes[0].at("seq").get<std::int64_t>();
+    for (std::size_t i = 0; i < fixes.size(); ++i) {
+        ASSERT_EQ(fixes[i].at("seq").get<std::int64_t>(), first + 100 * static_cast<std::int64_t>(i))
+            << "fix " << i << " of " << fixes.size();
+    }
+    const Database dbf(tmp("gw.db"));
+    const auto rows = dbf.query("SELECT count(*), count(DISTINCT seq) FROM fixes");
+    EXPECT_EQ(rows[0][0], rows[0][1]);
+    EXPECT_EQ(std::stoul(rows[0][0]), fixes.size());
 }
 
 // --- Command-line and config errors (no network needed) ---------------------------------------
