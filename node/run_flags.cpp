@@ -3,16 +3,6 @@
 #include "common/config/config_error.hpp"
 
 namespace reckon::node {
-namespace {
-
-HostPort host_port_flag(const std::string& text, const char* flag) {
-    const auto hp = parse_host_port(text);
-    if (!hp) throw ConfigError(std::string(flag) + ": '" + text + "' is not HOST:PORT");
-    return *hp;
-}
-
-}  // namespace
-
 // The device flags shared by run, calibrate and probe (each maps to the config key of the same
 // meaning, see node_config.hpp).
 void add_imu_flags(CLI::App* cmd, RunFlags& f) {

@@ -1,5 +1,7 @@
 #include "common/config/host_port.hpp"
 
+#include "common/config/config_error.hpp"
+
 #include <charconv>
 
 namespace reckon {
@@ -23,6 +25,12 @@ std::optional<HostPort> parse_host_port(std::string_view text) {
 std::string to_string(const HostPort& hp) {
     const bool v6 = hp.host.find(':') != std::string::npos;
     return (v6 ? "[" + hp.host + "]" : hp.host) + ":" + std::to_string(hp.port);
+}
+
+HostPort host_port_flag(std::string_view text, std::string_view flag) {
+    const auto hp = parse_host_port(text);
+    if (!hp) throw ConfigError(std::string(flag) + ": '" + std::string(text) + "' is not HOST:PORT");
+    return *hp;
 }
 
 }  // namespace reckon

@@ -18,4 +18,7 @@ std::optional<HostPort> parse_host_port(std::string_view text);
 
 std::string to_string(const HostPort& hp);
 
+/// parse_host_port for a command-line flag: throws ConfigError "<flag>: '<text>' is not HOST:PORT".
+HostPort host_port_flag(std::string_view text, std::string_view flag);
+
 }  // namespace reckon

@@ -13,16 +13,6 @@
 #include <utility>
 
 namespace reckon::gateway {
-namespace {
-
-HostPort host_port_flag(const std::string& text, const char* flag) {
-    const auto hp = parse_host_port(text);
-    if (!hp) throw ConfigError(std::string(flag) + ": '" + text + "' is not HOST:PORT");
-    return *hp;
-}
-
-}  // namespace
-
 ServeCommand::ServeCommand(CLI::App& app)
     : sub_(app.add_subcommand("serve", "receive fixes from the air, store them, serve the dashboard")) {
     sub_->add_option("--config", config_, "JSON config file; flags override its keys")->check(CLI::ExistingFile);

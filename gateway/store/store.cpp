@@ -495,44 +495,40 @@ StoreError no_node_error(const std::filesystem::path& path, std::uint16_t node_i
 
 }  // namespace
 
-std::uint32_t Store::take_downlink_counter(std::uint16_t node_id) {
+std::int64_t Store::increment_node_value(std::uint16_t node_id, const detail::Statement& get,
+                                         const detail::Statement& set, std::int64_t highest_allowed,
+                                         const char* used_up) {
     const Statements& s = statements();
     const auto id = static_cast<std::int64_t>(node_id);
     Transaction tx(s.begin, s.commit, s.rollback);
-    std::int64_t next = 0;
+    std::int64_t value = 0;
     {
-        Query q(s.get_downlink_counter);
+        Query q(get);
         q.bind(1, id);
         if (!q.step()) throw no_node_error(path_, node_id);
-        next = q.int64(0);
+        value = q.int64(0);
     }
-    if (next < 0 || next > std::int64_t{0xFFFFFFFF}) {
-        throw StoreError("SQLite database '" + path_.string() + "': node " + std::to_string(node_id) +
-                         " has used up its 2^32 downlink counters; it needs a new key");
+    if (value < 0 || value > highest_allowed) {
+        throw StoreError("SQLite database '" + path_.string() + "': node " + std::to_string(node_id) + " " + used_up);
     }
-    Query(s.set_downlink_counter).bind(1, id).bind(2, next + 1).run();
+    Query(set).bind(1, id).bind(2, value + 1).run();
     tx.commit();
-    return static_cast<std::uint32_t>(next);
+    return value;
+}
+
+std::uint32_t Store::take_downlink_counter(std::uint16_t node_id) {
+    // The stored value is the next counter to use.
+    return static_cast<std::uint32_t>(increment_node_value(node_id, statements().get_downlink_counter,
+                                                           statements().set_downlink_counter, 0xFFFFFFFF,
+                                                           "has used up its 2^32 downlink counters; it needs a new key"));
 }
 
 std::uint32_t Store::take_command_seq(std::uint16_t node_id) {
-    const Statements& s = statements();
-    const auto id = static_cast<std::int64_t>(node_id);
-    Transaction tx(s.begin, s.commit, s.rollback);
-    std::int64_t last = 0;
-    {
-        Query q(s.get_command_seq);
-        q.bind(1, id);
-        if (!q.step()) throw no_node_error(path_, node_id);
-        last = q.int64(0);
-    }
-    if (last < 0 || last >= std::int64_t{0xFFFFFFFF}) {
-        throw StoreError("SQLite database '" + path_.string() + "': node " + std::to_string(node_id) +
-                         " has used up its command numbers");
-    }
-    Query(s.set_command_seq).bind(1, id).bind(2, last + 1).run();
-    tx.commit();
-    return static_cast<std::uint32_t>(last + 1);
+    // The stored value is the last seq issued.
+    return static_cast<std::uint32_t>(increment_node_value(node_id, statements().get_command_seq,
+                                                           statements().set_command_seq, 0xFFFFFFFE,
+                                                           "has used up its command numbers") +
+                                      1);
 }
 
 void Store::note_command_seq(std::uint16_t node_id, std::uint32_t seq) {

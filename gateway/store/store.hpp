@@ -15,6 +15,10 @@ struct sqlite3;
 
 namespace reckon::gateway {
 
+namespace detail {
+class Statement;
+}
+
 /// Raised when the database cannot be opened, migrated or written; the message names the file
 /// and SQLite's own reason.
 class StoreError : public std::runtime_error {
@@ -121,6 +125,10 @@ private:
     void close() noexcept;
     /// The prepared statements; throws StoreError on a moved-from Store.
     const Statements& statements() const;
+    /// In one transaction: reads a per-node value with `get`, refuses it above `highest_allowed`
+    /// (StoreError "node N <used_up>"), stores value + 1 with `set`, returns the value read.
+    std::int64_t increment_node_value(std::uint16_t node_id, const detail::Statement& get, const detail::Statement& set,
+                                      std::int64_t highest_allowed, const char* used_up);
 
     sqlite3* db_ = nullptr;
     std::filesystem::path path_;
