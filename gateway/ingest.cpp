@@ -18,16 +18,6 @@ IngestResult Ingest::on_frame(std::span<const std::uint8_t> frame, std::int64_t 
     stats_.frames_received.fetch_add(1, std::memory_order_relaxed);
     stats_.payload_bytes.fetch_add(frame.size(), std::memory_order_relaxed);
 
-    // The node's counter before verification, to undo the verifier's advance if the database
-    // write fails: a frame that was not stored must not make its retransmission a "replay".
-    std::optional<std::uint32_t> counter_before;
-    {
-        v1::Envelope env;
-        if (!v1::open_envelope(frame, env)) {
-            if (const auto it = keys_.find(env.node_id); it != keys_.end()) counter_before = it->second.last_counter;
-        }
-    }
-
     const v1::Verdict v = v1::verify_frame(frame, v1::Direction::uplink, keys_);
     r.node_id = v.node_id;
     r.type = v.type;
@@ -53,7 +43,8 @@ IngestResult Ingest::on_frame(std::span<const std::uint8_t> frame, std::int64_t 
     try {
         act(v, now_ms, r);
     } catch (...) {
-        keys_[v.node_id].last_counter = counter_before;
+        // Not stored: undo the verifier's advance, so that the retransmission is not a "replay".
+        keys_[v.node_id].last_counter = v.previous_counter;
         throw;
     }
     r.accepted = true;

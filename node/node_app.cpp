@@ -106,14 +106,6 @@ wire::v1::UplinkSchedulerConfig scheduler_config(const NodeConfig& c, std::uint3
     return s;
 }
 
-std::optional<std::uint32_t> estimator_index(std::string_view name) {
-    const auto reg = estimator_registry();
-    for (std::size_t i = 0; i < reg.size(); ++i) {
-        if (reg[i].name == name) return static_cast<std::uint32_t>(i);
-    }
-    return std::nullopt;
-}
-
 }  // namespace
 
 NodeApp::NodeApp(asio::io_context& io, const NodeConfig& config, std::unique_ptr<ImuSource> imu)
@@ -145,6 +137,7 @@ NodeApp::NodeApp(asio::io_context& io, const NodeConfig& config, std::unique_ptr
                   << journal_.file().string() << "\n";
     }
     rx_window_ = receive_window(config_.lora);
+    estimator_id_ = estimator_index(navigator_->estimator().name()).value_or(0);
 }
 
 NodeApp::~NodeApp() { stop(); }
@@ -307,7 +300,7 @@ wire::v1::StatusReport NodeApp::status_report() const {
     s.track_id = track_id_;
     s.sample_rate_hz = static_cast<std::uint32_t>(std::lround(config_.rate_hz));
     s.fix_interval_10ms = static_cast<std::uint32_t>(std::lround(scheduler_.config().fix_interval_s * 100.0));
-    s.estimator_id = estimator_index(navigator_->estimator().name()).value_or(0);
+    s.estimator_id = estimator_id_;
     s.imu_errors = static_cast<std::uint32_t>(std::min<std::uint64_t>(sensor_errors_, 0xFFFFFFFFu));
     s.radio_errors = static_cast<std::uint32_t>(std::min<std::uint64_t>(link_ ? link_->stats().tx_errors : 0, 0xFFFFFFFFu));
     s.storage_errors = static_cast<std::uint32_t>(std::min<std::uint64_t>(storage_errors_, 0xFFFFFFFFu));
@@ -428,6 +421,7 @@ std::string NodeApp::set_estimator(std::uint32_t id) {
     // The new pipeline starts from rest at the origin: that is a new track.
     config_ = c;
     navigator_ = std::move(p);
+    estimator_id_ = id;
     last_t_s_.reset();
     const bool was_recording = recorder_.active();
     if (was_recording) return start_recording();  // a new track and a new raw log beside it

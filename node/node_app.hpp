@@ -81,6 +81,7 @@ private:
     Calibration calibration_;
     wire::NodeKey key_;
     std::unique_ptr<NavPipeline> navigator_;
+    std::uint32_t estimator_id_ = 0;  ///< navigator_'s estimator as the status frame names it
     Recorder recorder_;
     FixJournal journal_;  ///< before state_: its lock keeps a second process off both files
     NodeStateFile state_;

@@ -114,6 +114,7 @@ Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, Ke
         return v;
     }
     v.accepted = true;
+    v.previous_counter = node.last_counter;
     node.last_counter = *counter;
     return v;
 }

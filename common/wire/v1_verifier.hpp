@@ -44,6 +44,9 @@ struct Verdict {
     FrameType type = FrameType::position_batch;
     std::uint16_t node_id = 0;                      ///< 0 when the frame did not parse
     std::uint32_t counter = 0;                      ///< the reconstructed full counter
+    /// When accepted: the node's last_counter before this frame moved it, so that a caller whose
+    /// own bookkeeping fails can put the table back (the frame then counts as never received).
+    std::optional<std::uint32_t> previous_counter;
     Payload payload;                                ///< the decoded payload when accepted
 };
 

@@ -236,17 +236,13 @@ HttpResponse ApiRouter::command(const HttpRequest& req, std::uint16_t node_id, s
             return error(req, http::status::bad_request, "set_estimator needs \"estimator\": a name");
         }
         const std::string wanted = it->get<std::string>();
-        const auto registry = estimator_registry();
-        std::string known;
-        bool found = false;
-        for (std::size_t i = 0; i < registry.size(); ++i) {
-            if (registry[i].name == wanted) {
-                argument = static_cast<std::uint32_t>(i);
-                found = true;
-            }
-            known += (i ? ", " : "") + std::string(registry[i].name);
+        const auto id = estimator_index(wanted);
+        if (!id) {
+            std::string known;
+            for (const EstimatorInfo& e : estimator_registry()) known += (known.empty() ? "" : ", ") + std::string(e.name);
+            return error(req, http::status::bad_request, "unknown estimator '" + wanted + "'; known: " + known);
         }
-        if (!found) return error(req, http::status::bad_request, "unknown estimator '" + wanted + "'; known: " + known);
+        argument = *id;
     }
     const auto& e = commands_.issue(node_id, code, argument, now_ms);
     nlohmann::json j = to_json(e);
