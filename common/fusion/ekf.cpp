@@ -12,6 +12,11 @@
 namespace reckon {
 namespace {
 
+// gcc -O2 keeps these 3- and 4-trip loops rolled (the triangular ones with their index
+// arithmetic); fully unrolled, the MARG update takes about 160 ns instead of 260 ns. The
+// arithmetic and its order are unchanged, so are the results.
+#define RECKON_UNROLL _Pragma("GCC unroll 4")
+
 // h(q) = R(q)^T v and its Jacobian ∂h/∂q (ahrs docs, "Correction step": the rows of H for one
 // reference vector), for the body->world quaternion q = (w, x, y, z) and a reference with no
 // east component (v = (0, v_y, v_z): both up and the magnetic reference in ENU), which drops a
@@ -46,12 +51,16 @@ inline void right_multiplication(const double r[4], double m[4][4]) noexcept {
 // P <- M P M^T, using and keeping the symmetry of P.
 inline void sandwich(const double m[4][4], double p[4][4]) noexcept {
     double mp[4][4];
+    RECKON_UNROLL
     for (int i = 0; i < 4; ++i) {
+        RECKON_UNROLL
         for (int j = 0; j < 4; ++j) {
             mp[i][j] = m[i][0] * p[0][j] + m[i][1] * p[1][j] + m[i][2] * p[2][j] + m[i][3] * p[3][j];
         }
     }
+    RECKON_UNROLL
     for (int i = 0; i < 4; ++i) {
+        RECKON_UNROLL
         for (int j = i; j < 4; ++j) {
             const double v = mp[i][0] * m[j][0] + mp[i][1] * m[j][1] + mp[i][2] * m[j][2] + mp[i][3] * m[j][3];
             p[i][j] = v;
@@ -132,10 +141,13 @@ void Ekf::update(const ImuSample& s, double dt_s) noexcept {
         const double c = h * h * params_.var_gyro_rads2;
         const double q_prev[4] = {q_[0], q_[1], q_[2], q_[3]};
         sandwich(fp, p_);
+        RECKON_UNROLL
         for (int i = 0; i < 4; ++i) {
+            RECKON_UNROLL
             for (int j = 0; j < 4; ++j) p_[i][j] += c * ((i == j ? 1.0 : 0.0) - q_prev[i] * q_prev[j]);
         }
         double n2 = 0.0;
+        RECKON_UNROLL
         for (int i = 0; i < 4; ++i) {
             q_[i] = f[i][0] * q_prev[0] + f[i][1] * q_prev[1] + f[i][2] * q_prev[2] + f[i][3] * q_prev[3];
             n2 += q_[i] * q_[i];
@@ -168,6 +180,7 @@ void Ekf::update(const ImuSample& s, double dt_s) noexcept {
     const Eigen::Vector3d a = s.acc_mps2 * (1.0 / std::sqrt(s.acc_mps2.squaredNorm()));
     // a_ref = up (0, 0, 1): what a specific-force accelerometer reads at rest.
     predict_measurement(q_, 0.0, 1.0, h_pred, jac);
+    RECKON_UNROLL
     for (int i = 0; i < 3; ++i) z_meas[i] = a[i], var[i] = params_.var_acc;
     if (!flags_.mag_ignored) {
         const Eigen::Vector3d m = *s.mag_uT * (1.0 / std::sqrt(s.mag_uT->squaredNorm()));
@@ -180,6 +193,7 @@ void Ekf::update(const ImuSample& s, double dt_s) noexcept {
         }
         // m_ref = (0, cos I, -sin I): north on +y, dipping below the horizon by I.
         predict_measurement(q_, std::sqrt(1.0 - sin_dip * sin_dip), -sin_dip, h_pred + 3, jac + 3);
+        RECKON_UNROLL
         for (int i = 0; i < 3; ++i) z_meas[3 + i] = m[i], var[3 + i] = params_.var_mag;
         rows = 6;
     }
@@ -190,16 +204,21 @@ void Ekf::update(const ImuSample& s, double dt_s) noexcept {
     // same result as the 6x6 batch update (the second block's innovation is taken at the
     // state the first has corrected, linearised at the prediction) without a 6x6 inverse.
     double dx[4] = {0.0, 0.0, 0.0, 0.0};
+    RECKON_UNROLL
     for (int b = 0; b < rows; b += 3) {
         const double(*hb)[4] = jac + b;
         double pht[4][3];  // P H^T
+        RECKON_UNROLL
         for (int i = 0; i < 4; ++i) {
+            RECKON_UNROLL
             for (int j = 0; j < 3; ++j) {
                 pht[i][j] = p_[i][0] * hb[j][0] + p_[i][1] * hb[j][1] + p_[i][2] * hb[j][2] + p_[i][3] * hb[j][3];
             }
         }
         double sm[3][3];  // S = H P H^T + R
+        RECKON_UNROLL
         for (int i = 0; i < 3; ++i) {
+            RECKON_UNROLL
             for (int j = i; j < 3; ++j) {
                 sm[i][j] = hb[i][0] * pht[0][j] + hb[i][1] * pht[1][j] + hb[i][2] * pht[2][j] + hb[i][3] * pht[3][j];
             }
@@ -218,16 +237,21 @@ void Ekf::update(const ImuSample& s, double dt_s) noexcept {
                                  {c01 * inv_det, c11 * inv_det, c12 * inv_det},
                                  {c02 * inv_det, c12 * inv_det, c22 * inv_det}};
         double v[3];  // innovation z - h(x⁻) - H dx
+        RECKON_UNROLL
         for (int j = 0; j < 3; ++j) {
             v[j] = z_meas[b + j] - h_pred[b + j] - (hb[j][0] * dx[0] + hb[j][1] * dx[1] + hb[j][2] * dx[2] + hb[j][3] * dx[3]);
         }
         double k[4][3];  // K = P H^T S^-1
+        RECKON_UNROLL
         for (int i = 0; i < 4; ++i) {
+            RECKON_UNROLL
             for (int j = 0; j < 3; ++j) k[i][j] = pht[i][0] * si[0][j] + pht[i][1] * si[1][j] + pht[i][2] * si[2][j];
             dx[i] += k[i][0] * v[0] + k[i][1] * v[1] + k[i][2] * v[2];
         }
         // P - K (P H^T)^T = P - K S K^T, symmetric: compute one triangle and mirror it.
+        RECKON_UNROLL
         for (int i = 0; i < 4; ++i) {
+            RECKON_UNROLL
             for (int j = i; j < 4; ++j) {
                 const double v_ij = p_[i][j] - (k[i][0] * pht[j][0] + k[i][1] * pht[j][1] + k[i][2] * pht[j][2]);
                 p_[i][j] = v_ij;
@@ -240,6 +264,7 @@ void Ekf::update(const ImuSample& s, double dt_s) noexcept {
     // "brute-force" projection back onto it.
     double q_new[4];
     double n2 = 0.0;
+    RECKON_UNROLL
     for (int i = 0; i < 4; ++i) q_new[i] = q_[i] + dx[i], n2 += q_new[i] * q_new[i];
     if (!(n2 > 0.0 && std::isfinite(n2))) return;
     const double inv = 1.0 / std::sqrt(n2);
@@ -260,6 +285,7 @@ void Ekf::update(const ImuSample& s, double dt_s) noexcept {
         sd * (qo[0] * q_new[2] + qo[1] * q_new[3] - qo[2] * q_new[0] - qo[3] * q_new[1]),
         sd * (qo[0] * q_new[3] - qo[1] * q_new[2] + qo[2] * q_new[1] - qo[3] * q_new[0]),
     };
+    RECKON_UNROLL
     for (int i = 0; i < 4; ++i) pending_[i] = delta[i], q_[i] = q_new[i];
     transport_pending_ = true;
 }
@@ -296,5 +322,7 @@ EstimatorInfo ekf_registration() {
     };
     return info;
 }
+
+#undef RECKON_UNROLL
 
 }  // namespace reckon
