@@ -40,8 +40,31 @@ IngestResult Ingest::on_frame(std::span<const std::uint8_t> frame, std::int64_t 
         return r;
     }
 
+    v1::Verdict placed;
+    const v1::Verdict* use = &v;
+    if (const auto* batch = std::get_if<v1::PositionBatch>(&v.payload); batch && batch->key_time_wrapped) {
+        // The key time came as its low 16 bits: place it next to the newest fix of the track
+        // stored here. With none (a database that lost the track) the frame is refused as
+        // malformed and not counted as received, so the node's next receipt shows it missing and
+        // the fixes come again in the long form.
+        placed = v;
+        auto& b = std::get<v1::PositionBatch>(placed.payload);
+        const auto reference = store_.newest_fix_seq(v.node_id, b.track_id);
+        if (!reference || *reference < 0 || *reference > 0xFFFFFFFF ||
+            !v1::resolve_wrapped_time(b, static_cast<std::uint32_t>(*reference))) {
+            keys_[v.node_id].last_counter = v.previous_counter;
+            stats_.frames_rejected.fetch_add(1, std::memory_order_relaxed);
+            stats_.rejected(v1::RejectReason::malformed).fetch_add(1, std::memory_order_relaxed);
+            r.reason = v1::RejectReason::malformed;
+            r.rejected = "malformed: a wrapped key time and no stored fix of node track " + std::to_string(b.track_id) +
+                         " to place it by";
+            return r;
+        }
+        use = &placed;
+    }
+
     try {
-        act(v, now_ms, r);
+        act(*use, now_ms, r);
     } catch (...) {
         // Not stored: undo the verifier's advance, so that the retransmission is not a "replay".
         keys_[v.node_id].last_counter = v.previous_counter;

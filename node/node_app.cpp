@@ -328,7 +328,7 @@ void NodeApp::on_tick() {
         storage_failed(e.what());
         return;
     }
-    link_->send(wire::v1::seal_frame(frame->type, config_.node_id, frame->counter, frame->payload, key_.key));
+    link_->send(wire::v1::seal_frame(frame->type, config_.node_id, frame->counter, frame->payload, key_.key, frame->form));
     ++handed_to_radio_;
     radio_done_at_s_.reset();
 }
@@ -507,6 +507,8 @@ nlohmann::json NodeApp::status() const {
         {"fixes_backlogged", st.fixes_backlogged},
         {"fixes_dropped", st.fixes_dropped},
         {"batches_sent", st.batches_sent},
+        {"short_counter_batches", st.short_counter_frames},
+        {"wrapped_time_batches", st.wrapped_time_frames},
         {"statuses_sent", st.statuses_sent},
         {"acks_sent", st.acks_sent},
         {"receipts", st.receipts},

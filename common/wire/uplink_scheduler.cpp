@@ -7,15 +7,6 @@
 namespace reckon::wire::v1 {
 namespace {
 
-std::size_t varint_length(std::uint32_t v) noexcept {
-    std::size_t n = 1;
-    while (v >= 0x80) {
-        v >>= 7;
-        ++n;
-    }
-    return n;
-}
-
 // Statuses may take at most this share of the duty budget: at SF12 in EU868 a status every 30 s
 // alone would need four times the 1 % allowance, and position batches must still get through.
 constexpr double kStatusDutyShare = 0.25;
@@ -127,11 +118,15 @@ std::vector<std::uint64_t> UplinkScheduler::on_receipt(const Receipt& r) {
     const auto newest = receipt_newest_counter(*highest_sent_, r.newest_counter_low);
     if (!newest) return confirmed;
     ++stats_.receipts;
+    confirmed_counter_ = std::max(confirmed_counter_.value_or(0), *newest);
     // Frames are heard in the order they were sent, so one the gateway has not accepted although
     // it accepted a later one (or that has fallen out of the 32-frame window) was lost.
     for (auto it = in_flight_.begin(); it != in_flight_.end() && it->first <= *newest;) {
         if (r.shows(*newest, it->first)) {
             for (std::uint64_t id : it->second) {
+                const HeldFix& h = fixes_.at(id).held;
+                std::uint32_t& newest_time = confirmed_time_.try_emplace(h.track_id, h.fix.t_10ms).first->second;
+                newest_time = std::max(newest_time, h.fix.t_10ms);
                 fixes_.erase(id);
                 confirmed.push_back(id);
             }
@@ -145,9 +140,32 @@ std::vector<std::uint64_t> UplinkScheduler::on_receipt(const Receipt& r) {
     return confirmed;
 }
 
+// Frames are planned (sized against the budget) in the long form; the compact forms only make
+// the frame that goes out shorter, so the plan stays on the safe side.
 double UplinkScheduler::frame_airtime(std::size_t payload_bytes) const {
-    const std::size_t frame = 1 + varint_length(config_.node_id) + 2 + payload_bytes + kMicSize;
-    return time_on_air_s(config_.modulation, frame);
+    return time_on_air_s(config_.modulation, envelope_size(config_.node_id) + payload_bytes);
+}
+
+// The compact forms, each only when the gateway's reconstruction cannot go wrong:
+// - short counter: the gateway places the 8 low bits above the last counter it accepted, which
+//   is at least the newest a receipt showed (and below this one), so within 255 of it this is
+//   exact;
+// - wrapped key time: the gateway places the 16 low bits nearest the newest fix time it stored
+//   of the track, which lies between the newest a receipt confirmed and the newest this node
+//   sent; within kWrappedTimeReach10ms of both ends that is exact. Never for backlog fixes:
+//   a batch that went missing goes again in the long form, whatever the gateway lost meanwhile.
+FrameForm UplinkScheduler::compact_form(const PositionBatch& b, bool backlog) const {
+    FrameForm form;
+    form.short_counter = confirmed_counter_ && next_counter_ - *confirmed_counter_ <= 0xFF;
+    const std::uint32_t t = b.fixes.front().t_10ms;
+    const auto confirmed = confirmed_time_.find(b.track_id);
+    const auto sent = sent_time_.find(b.track_id);
+    // Below 2^14 ticks the varint takes 2 bytes too: nothing to gain.
+    if (!backlog && t >= 0x4000 && confirmed != confirmed_time_.end() && sent != sent_time_.end()) {
+        form.wrapped_time = std::int64_t{t} - confirmed->second <= kWrappedTimeReach10ms &&
+                            std::int64_t{sent->second} - t <= kWrappedTimeReach10ms;
+    }
+    return form;
 }
 
 std::optional<double> UplinkScheduler::airtime_of_batch(const std::vector<std::uint64_t>& ids, std::size_t n) const {
@@ -161,7 +179,7 @@ std::optional<double> UplinkScheduler::airtime_of_batch(const std::vector<std::u
     for (std::size_t i = 0; i < n; ++i) b.fixes.push_back(fixes_.at(ids[i]).held.fix);
     const std::size_t payload = encode_position_batch(b).size();
     std::optional<double> a;
-    if (1 + varint_length(config_.node_id) + 2 + payload + kMicSize <= kMaxFrameSize) a = frame_airtime(payload);
+    if (envelope_size(config_.node_id) + payload <= kMaxFrameSize) a = frame_airtime(payload);
     if (airtime_cache_.size() > 4096) airtime_cache_.clear();
     airtime_cache_.emplace(key, a);
     return a;
@@ -212,16 +230,18 @@ std::size_t UplinkScheduler::batch_size(const Candidate& c, double now_s) const 
     return 0;
 }
 
-std::optional<ScheduledFrame> UplinkScheduler::book(double now_s, FrameType type, std::vector<std::uint8_t> payload) {
+std::optional<ScheduledFrame> UplinkScheduler::book(double now_s, FrameType type, std::vector<std::uint8_t> payload,
+                                                    FrameForm form) {
     if (exhausted_) return std::nullopt;
-    const std::size_t frame = 1 + varint_length(config_.node_id) + 2 + payload.size() + kMicSize;
+    const std::size_t frame = envelope_size(config_.node_id, form.short_counter) + payload.size();
     if (frame > kMaxFrameSize) return std::nullopt;
-    const double airtime = frame_airtime(payload.size());
+    const double airtime = time_on_air_s(config_.modulation, frame);
     if (!budget_.can_send(now_s, airtime)) return std::nullopt;
     budget_.record(now_s, airtime);
     ScheduledFrame f;
     f.type = type;
     f.counter = next_counter_;
+    f.form = form;
     f.payload = std::move(payload);
     f.airtime_s = airtime;
     highest_sent_ = next_counter_;
@@ -308,8 +328,14 @@ std::optional<ScheduledFrame> UplinkScheduler::poll(double now_s, const StatusRe
     b.track_id = first.track_id;
     b.recording = first.recording;
     for (std::size_t i = 0; i < n; ++i) b.fixes.push_back(fixes_.at(c.ids[i]).held.fix);
-    auto f = book(now_s, FrameType::position_batch, encode_position_batch(b));
+    const FrameForm form = compact_form(b, use_backlog);
+    b.key_time_wrapped = form.wrapped_time;
+    auto f = book(now_s, FrameType::position_batch, encode_position_batch(b), form);
     if (!f) return std::nullopt;
+    if (form.short_counter) ++stats_.short_counter_frames;
+    if (form.wrapped_time) ++stats_.wrapped_time_frames;
+    std::uint32_t& newest_sent = sent_time_.try_emplace(b.track_id, b.fixes.back().t_10ms).first->second;
+    newest_sent = std::max(newest_sent, b.fixes.back().t_10ms);
     if (use_backlog) backlog_budget_.record(now_s, f->airtime_s);
     std::vector<std::uint64_t> ids(c.ids.begin(), c.ids.begin() + static_cast<std::ptrdiff_t>(n));
     for (std::uint64_t id : ids) {

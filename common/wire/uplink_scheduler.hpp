@@ -38,10 +38,11 @@ struct UplinkSchedulerConfig {
     std::size_t unconfirmed_frames_for_status = 16;
 };
 
-/// One frame to put on air now: the caller seals `payload` with `counter` and the node key.
+/// One frame to put on air now: the caller seals `payload` with `counter`, `form` and the node key.
 struct ScheduledFrame {
     FrameType type = FrameType::position_batch;
     std::uint32_t counter = 0;
+    FrameForm form;             ///< the compact forms the receipts so far allow (position batch)
     std::vector<std::uint8_t> payload;
     double airtime_s = 0.0;     ///< booked in the budget
     std::size_t fixes = 0;      ///< position batch: fixes carried
@@ -69,6 +70,8 @@ public:
         std::uint64_t fixes_backlogged = 0;
         std::uint64_t fixes_dropped = 0;    ///< oldest fixes given up because the queue was full
         std::uint64_t receipts = 0;
+        std::uint64_t short_counter_frames = 0;  ///< batches sent with the 1-byte counter
+        std::uint64_t wrapped_time_frames = 0;   ///< batches sent with the 2-byte key time
     };
 
     /// Throws std::invalid_argument for a zero queue limit or a non-positive interval.
@@ -133,7 +136,9 @@ private:
     std::optional<double> airtime_of_batch(const std::vector<std::uint64_t>& ids, std::size_t n) const;
     std::size_t batch_size(const Candidate& c, double now_s) const;
     double frame_airtime(std::size_t payload_bytes) const;
-    std::optional<ScheduledFrame> book(double now_s, FrameType type, std::vector<std::uint8_t> payload);
+    std::optional<ScheduledFrame> book(double now_s, FrameType type, std::vector<std::uint8_t> payload,
+                                       FrameForm form = {});
+    FrameForm compact_form(const PositionBatch& b, bool backlog) const;
     void to_backlog(std::uint64_t id);
 
     UplinkSchedulerConfig config_;
@@ -156,6 +161,12 @@ private:
     std::uint64_t next_id_ = 1;
     std::uint32_t next_counter_ = 0;
     std::optional<std::uint32_t> highest_sent_;
+    // What the receipts prove the gateway holds, for the compact forms: the newest counter it
+    // accepted, and per track the newest fix time it stored; and per track the newest fix time
+    // ever sent (the gateway cannot hold a newer one).
+    std::optional<std::uint32_t> confirmed_counter_;
+    std::map<std::uint16_t, std::uint32_t> confirmed_time_;
+    std::map<std::uint16_t, std::uint32_t> sent_time_;
     bool exhausted_ = false;
     Stats stats_;
     /// Air time of the first n fixes of a run, by (first id, n): a run only grows at its end

@@ -69,7 +69,12 @@ std::vector<std::uint8_t> encode_position_batch(const PositionBatch& b) {
     std::vector<std::uint8_t> out;
     const WireFix& k = b.fixes.front();
     put_varint(out, (static_cast<std::uint64_t>(b.track_id) << 2) | (b.recording ? 2u : 0u) | (k.stationary ? 1u : 0u));
-    put_varint(out, k.t_10ms);
+    if (b.key_time_wrapped) {
+        out.push_back(static_cast<std::uint8_t>(k.t_10ms));
+        out.push_back(static_cast<std::uint8_t>(k.t_10ms >> 8));
+    } else {
+        put_varint(out, k.t_10ms);
+    }
     put_svarint(out, k.x_cm);
     put_svarint(out, k.y_cm);
     put_svarint(out, k.z_cm);
@@ -96,9 +101,11 @@ std::vector<std::uint8_t> encode_position_batch(const PositionBatch& b) {
     return out;
 }
 
-std::error_code decode_position_batch(std::span<const std::uint8_t> payload, PositionBatch& out) {
+std::error_code decode_position_batch(std::span<const std::uint8_t> payload, PositionBatch& out,
+                                      bool key_time_wrapped) {
     VarReader r(payload);
     PositionBatch b;
+    b.key_time_wrapped = key_time_wrapped;
     const auto a = r.varint(3);
     if (!a) return r.at_end() ? WireError::too_short : WireError::bad_value;
     if ((*a >> 2) > 0xFFFF) return WireError::bad_value;
@@ -106,10 +113,16 @@ std::error_code decode_position_batch(std::span<const std::uint8_t> payload, Pos
     b.recording = (*a & 2) != 0;
     WireFix k;
     k.stationary = (*a & 1) != 0;
-    const auto t = r.varint(5);
-    if (!t) return r.at_end() ? WireError::too_short : WireError::bad_value;
-    if (*t > 0xFFFFFFFFu) return WireError::bad_value;
-    k.t_10ms = static_cast<std::uint32_t>(*t);
+    if (key_time_wrapped) {
+        const auto t = r.u16();
+        if (!t) return WireError::too_short;
+        k.t_10ms = *t;
+    } else {
+        const auto t = r.varint(5);
+        if (!t) return r.at_end() ? WireError::too_short : WireError::bad_value;
+        if (*t > 0xFFFFFFFFu) return WireError::bad_value;
+        k.t_10ms = static_cast<std::uint32_t>(*t);
+    }
     std::int32_t* key_pos[3] = {&k.x_cm, &k.y_cm, &k.z_cm};
     for (std::int32_t* c : key_pos) {
         const auto v = r.svarint(5);
@@ -162,6 +175,21 @@ std::error_code decode_position_batch(std::span<const std::uint8_t> payload, Pos
     }
     out = std::move(b);
     return {};
+}
+
+bool resolve_wrapped_time(PositionBatch& b, std::uint32_t reference_10ms) noexcept {
+    if (!b.key_time_wrapped) return true;
+    if (b.fixes.empty()) return false;
+    const std::int64_t low = b.fixes.front().t_10ms & 0xFFFF;
+    // The signed distance from the reference's low 16 bits to the key's, in -32768..32767.
+    std::int64_t d = (low - (std::int64_t{reference_10ms} & 0xFFFF)) & 0xFFFF;
+    if (d >= 0x8000) d -= 0x10000;
+    const std::int64_t shift = std::int64_t{reference_10ms} + d - b.fixes.front().t_10ms;
+    if (std::int64_t{b.fixes.front().t_10ms} + shift < 0 || std::int64_t{b.fixes.back().t_10ms} + shift > 0xFFFFFFFF)
+        return false;
+    for (WireFix& f : b.fixes) f.t_10ms = static_cast<std::uint32_t>(std::int64_t{f.t_10ms} + shift);
+    b.key_time_wrapped = false;
+    return true;
 }
 
 }  // namespace reckon::wire::v1

@@ -26,6 +26,11 @@ struct WireFix {
 struct PositionBatch {
     std::uint16_t track_id = 0;
     bool recording = false;
+    /// The key fix's time goes on air as its low 16 bits (2 bytes instead of 3 from 163 s of node
+    /// time on), signalled by header bit 3. Encoding: the fixes hold their full times. Decoded:
+    /// the times are the key's low 16 bits plus the deltas, until resolve_wrapped_time() places
+    /// them; the node uses the form only when the receiver can place it (docs/wire-format.md).
+    bool key_time_wrapped = false;
     std::vector<WireFix> fixes;  ///< oldest first, strictly increasing time; at least one
     bool operator==(const PositionBatch&) const = default;
 };
@@ -44,7 +49,20 @@ std::vector<Fix> to_fixes(std::uint16_t node_id, const PositionBatch& b);
 /// Payload bytes. Throws std::invalid_argument for an empty batch or times that do not increase.
 std::vector<std::uint8_t> encode_position_batch(const PositionBatch& b);
 /// bad_value for a field out of range or a non-canonical encoding, too_short for a payload cut
-/// inside a fix. A decoded batch re-encodes to the same bytes.
-std::error_code decode_position_batch(std::span<const std::uint8_t> payload, PositionBatch& out);
+/// inside a fix. `key_time_wrapped`: the frame's header bit 3. A decoded batch re-encodes to the
+/// same bytes.
+std::error_code decode_position_batch(std::span<const std::uint8_t> payload, PositionBatch& out,
+                                      bool key_time_wrapped = false);
+
+/// Half the wrap of a 16-bit key time: a wrapped time is placed within this many ticks of the
+/// reference (327.68 s), so the node uses the form only while every time the receiver may hold
+/// as its reference is that close.
+inline constexpr std::int64_t kWrappedTimeReach10ms = 32767;
+
+/// Places a decoded wrapped-time batch: its key time becomes the value with the same low 16 bits
+/// nearest to `reference_10ms` (the newest fix time the receiver holds of the node's track),
+/// and every fix moves with it. Returns false (and leaves the batch) when the result would fall
+/// outside 0..2^32-1. A batch not in the wrapped form is left as it is (true).
+bool resolve_wrapped_time(PositionBatch& b, std::uint32_t reference_10ms) noexcept;
 
 }  // namespace reckon::wire::v1

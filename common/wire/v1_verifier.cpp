@@ -11,11 +11,12 @@ bool mic_matches(const NodeKeyState& k, const Envelope& env, Direction dir, std:
     return CRYPTO_memcmp(mic.data(), env.mic.data(), kMicSize) == 0;
 }
 
-std::error_code decode_payload(FrameType t, std::span<const std::uint8_t> bytes, Payload& out) {
-    switch (t) {
+std::error_code decode_payload(const Envelope& env, Payload& out) {
+    const std::span<const std::uint8_t> bytes = env.payload;
+    switch (env.type) {
         case FrameType::position_batch: {
             PositionBatch b;
-            if (auto e = decode_position_batch(bytes, b)) return e;
+            if (auto e = decode_position_batch(bytes, b, env.form.wrapped_time)) return e;
             out = std::move(b);
             return {};
         }
@@ -78,13 +79,23 @@ Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, Ke
         return v;
     }
     NodeKeyState& node = it->second;
-    std::optional<std::uint32_t> counter = reconstruct_counter(node.last_counter, env.counter_low);
+    const unsigned low_bits = env.form.short_counter ? 8 : 16;
+    const std::int64_t round = std::int64_t{1} << low_bits;
+    std::optional<std::uint32_t> counter = reconstruct_counter(node.last_counter, env.counter_low, low_bits);
     if (!node.last_counter) {
+        // A short counter cannot be placed without a last accepted one (2^24 rounds to try): the
+        // node sends it only after a receipt, so here it means this database lost the node's
+        // counter (a new database). Unverifiable, so `mic`; the node's next status (always the
+        // long form) is a first contact, and its receipt makes the node send this frame's fixes again.
+        if (env.form.short_counter) {
+            v.reason = RejectReason::mic;
+            return v;
+        }
         // First contact (a new gateway database, or a node that has sent before): the node's
         // counter may be past 65535, so try each high half up to kFirstContactRounds rounds.
         counter.reset();
-        for (std::uint32_t round = 0; round < kFirstContactRounds && !counter; ++round) {
-            const std::uint32_t c = (round << 16) | env.counter_low;
+        for (std::uint32_t r = 0; r < kFirstContactRounds && !counter; ++r) {
+            const std::uint32_t c = (r << 16) | env.counter_low;
             if (mic_matches(node, env, expected, c)) counter = c;
         }
         if (!counter) {
@@ -93,11 +104,11 @@ Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, Ke
         }
     }
     if (!counter || !mic_matches(node, env, expected, *counter)) {
-        // The same low bits one step back in the counter space: if the MIC holds there, the
+        // The same low bits one round back in the counter space: if the MIC holds there, the
         // frame is authentic but old.
         if (node.last_counter) {
-            std::int64_t old = (std::int64_t{*node.last_counter} & 0xFFFF0000) | env.counter_low;
-            if (old > *node.last_counter) old -= 0x10000;
+            std::int64_t old = (std::int64_t{*node.last_counter} & ~(round - 1)) | env.counter_low;
+            if (old > *node.last_counter) old -= round;
             if (old >= 0 && mic_matches(node, env, expected, static_cast<std::uint32_t>(old))) {
                 v.reason = RejectReason::replay;
                 v.counter = static_cast<std::uint32_t>(old);
@@ -108,7 +119,7 @@ Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, Ke
         return v;
     }
     v.counter = *counter;
-    if (auto e = decode_payload(env.type, env.payload, v.payload)) {
+    if (auto e = decode_payload(env, v.payload)) {
         v.wire_error = e;
         v.reason = RejectReason::malformed;
         return v;

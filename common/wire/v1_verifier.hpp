@@ -57,8 +57,9 @@ inline constexpr std::uint32_t kFirstContactRounds = 256;
 
 /// Checks, in this order: envelope and direction (malformed), key (unknown_node), MIC under the
 /// reconstructed counter (on first contact: the first of kFirstContactRounds rounds whose MIC
-/// matches) (mic; unless the MIC matches a counter at or below the last accepted
-/// one: replay), payload (malformed). On acceptance, and only then, sets the node's
+/// matches; a short counter cannot be placed on first contact: mic) (mic; unless the MIC
+/// matches a counter at or below the last accepted one: replay), payload (malformed). A position
+/// batch in the wrapped-time form is returned with its times unresolved (resolve_wrapped_time). On acceptance, and only then, sets the node's
 /// last_counter in `table` to the frame's counter: the caller persists it before acting on the
 /// frame.
 Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, KeyTable& table);

@@ -585,6 +585,13 @@ std::vector<StoredFix> Store::fixes_of_track(std::int64_t track_id, std::int64_t
     return rows;
 }
 
+std::optional<std::int64_t> Store::newest_fix_seq(std::uint16_t node_id, std::uint16_t node_track) const {
+    Query q(statements().track_of_node_track);
+    q.bind(1, std::int64_t{node_id}).bind(2, std::int64_t{node_track});
+    if (!q.step() || q.is_null(1)) return std::nullopt;
+    return q.int64(1);
+}
+
 std::int64_t Store::fix_count() const {
     Query q(statements().fix_count);
     return q.step() ? q.int64(0) : 0;

@@ -112,6 +112,10 @@ public:
     std::vector<StoredFix> fixes_of_track(std::int64_t track_id, std::int64_t after_seq = -1,
                                           std::int64_t limit = 100000) const;
     std::int64_t fix_count() const;
+    /// The newest seq (wire v1: node time in 10 ms ticks) stored in the node's newest gateway
+    /// track with node-local track number `node_track`; std::nullopt when there is none. The
+    /// reference a wrapped key time is placed against.
+    std::optional<std::int64_t> newest_fix_seq(std::uint16_t node_id, std::uint16_t node_track) const;
 
     /// The schema version this build writes (PRAGMA user_version after migration).
     static constexpr int kSchemaVersion = 2;

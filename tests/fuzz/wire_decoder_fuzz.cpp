@@ -33,7 +33,12 @@ void round_trip(std::span<const std::uint8_t> bytes, Decode decode, Encode encod
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::span<const std::uint8_t> bytes(data, size);
     // The payload decoders on their own, where the fuzzer reaches them without forging a MIC.
-    round_trip<PositionBatch>(bytes, decode_position_batch, encode_position_batch);
+    for (bool wrapped : {false, true}) {
+        const auto decode = [wrapped](std::span<const std::uint8_t> b, PositionBatch& out) {
+            return decode_position_batch(b, out, wrapped);
+        };
+        round_trip<PositionBatch>(bytes, decode, encode_position_batch);
+    }
     round_trip<StatusReport>(bytes, decode_status, encode_status);
     round_trip<NodeCommand>(bytes, decode_command, encode_command);
     round_trip<CommandAck>(bytes, decode_ack, encode_ack);
@@ -53,6 +58,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const Verdict v = verify_frame(frame, Direction::uplink, t2);
         StatusReport s;
         require(v.accepted == !decode_status(bytes, s));
+        // The compact forms: a position batch with the 1-byte counter, placed after a last
+        // accepted counter, verifies exactly when its payload decodes, and only once.
+        KeyTable t3;
+        t3[1] = {AesKey{1}, 1000u};
+        const FrameForm form{true, (size & 1) != 0};
+        const auto compact = seal_frame(FrameType::position_batch, 1, 1000u + 1u + (size & 0x7F), bytes, AesKey{1}, form);
+        const Verdict c = verify_frame(compact, Direction::uplink, t3);
+        PositionBatch b;
+        require(c.accepted == !decode_position_batch(bytes, b, form.wrapped_time));
+        if (c.accepted) require(c.counter == 1000u + 1u + (size & 0x7F) && !verify_frame(compact, Direction::uplink, t3).accepted);
     }
     return 0;
 }

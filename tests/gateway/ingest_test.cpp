@@ -40,6 +40,12 @@ std::vector<std::uint8_t> batch_frame(std::uint32_t counter, const v1::PositionB
     return v1::seal_frame(v1::FrameType::position_batch, node, counter, v1::encode_position_batch(b), kKey);
 }
 
+/// The compact form: 1-byte counter and the key time as its low 16 bits.
+std::vector<std::uint8_t> compact_batch_frame(std::uint32_t counter, v1::PositionBatch b) {
+    b.key_time_wrapped = true;
+    return v1::seal_frame(v1::FrameType::position_batch, kNode, counter, v1::encode_position_batch(b), kKey, {true, true});
+}
+
 std::vector<std::uint8_t> status_frame(std::uint32_t counter, bool recording = true) {
     v1::StatusReport s;
     s.battery_percent = 81;
@@ -109,6 +115,56 @@ TEST_F(IngestTest, AcceptedBatchStoresEveryFixAndPersistsTheCounter) {
     ASSERT_NE(status.find(kNode), nullptr);
     EXPECT_EQ(status.find(kNode)->rssi_dbm, -91.5);
     EXPECT_EQ(status.find(kNode)->heard_ms, 5000);
+}
+
+TEST_F(IngestTest, CompactBatchIsPlacedByTheTracksNewestStoredFix) {
+    // An hour into the run: 360000 ticks, whose low 16 bits say 0x7e40 (= 32320) only.
+    ASSERT_TRUE(feed(batch_frame(40, batch(2, 359000, 5))).accepted);  // ... up to 359400
+    const auto compact = compact_batch_frame(41, batch(2, 360000, 3));
+    EXPECT_EQ(compact.size(), 1 + 1 + 1 + 4 + v1::encode_position_batch([] {
+                                  auto b = batch(2, 360000, 3);
+                                  b.key_time_wrapped = true;
+                                  return b;
+                              }()).size());
+    const IngestResult r = feed(compact);
+    ASSERT_TRUE(r.accepted) << r.rejected;
+    ASSERT_EQ(r.stored.size(), 3u);
+    EXPECT_EQ(r.stored[0].fix.seq, 360000u);
+    EXPECT_EQ(r.stored[2].fix.seq, 360200u);
+    EXPECT_DOUBLE_EQ(r.stored[0].fix.t_s, 3600.0);
+    EXPECT_EQ(store->last_uplink_counter(kNode), 41u);
+    // The same frame again is a replay (found a 256-round back), and nothing is stored twice.
+    const IngestResult again = feed(compact);
+    EXPECT_EQ(again.reason, v1::RejectReason::replay);
+    EXPECT_TRUE(again.duplicate_frame);
+    EXPECT_EQ(store->fix_count(), 8);
+}
+
+TEST_F(IngestTest, CompactBatchWithoutAStoredFixOfItsTrackIsRefusedAndLeavesTheCounter) {
+    ASSERT_TRUE(feed(batch_frame(40, batch(2, 359000, 1))).accepted);
+    // Track 3 has nothing stored here (this database lost it, say): the time cannot be placed.
+    const IngestResult r = feed(compact_batch_frame(41, batch(3, 360000, 2)));
+    EXPECT_FALSE(r.accepted);
+    ASSERT_TRUE(r.reason);
+    EXPECT_EQ(*r.reason, v1::RejectReason::malformed);
+    EXPECT_NE(r.rejected.find("node track 3"), std::string::npos) << r.rejected;
+    EXPECT_EQ(stats.rejected(v1::RejectReason::malformed), 1u);
+    EXPECT_EQ(store->last_uplink_counter(kNode), 40u) << "not received: the receipt shows it missing";
+    EXPECT_EQ(store->fix_count(), 1);
+    // The node sends those fixes again in the long form, under a new counter, and they land.
+    const IngestResult again = feed(batch_frame(42, batch(3, 360000, 2)));
+    ASSERT_TRUE(again.accepted) << again.rejected;
+    EXPECT_EQ(again.stored.size(), 2u);
+    // The status's receipt shows 40 and 42, not 41.
+    const IngestResult st = feed(status_frame(43));
+    ASSERT_TRUE(st.downlink);
+    NodeSide node;
+    const v1::Verdict receipt = node.open(*st.downlink);
+    ASSERT_TRUE(receipt.accepted);
+    const auto& rc = std::get<v1::Receipt>(receipt.payload);
+    EXPECT_TRUE(rc.shows(43, 42));
+    EXPECT_FALSE(rc.shows(43, 41));
+    EXPECT_TRUE(rc.shows(43, 40));
 }
 
 TEST_F(IngestTest, EachRejectReasonIsCountedAndNothingStored) {

@@ -744,6 +744,9 @@ TEST_F(SystemTest, StoreAndForwardFillsA60SecondOutageWithEveryFixOnce) {
     // The node noticed the outage (three unanswered statuses) and kept what it could not send.
     EXPECT_GT(final_status.value("fixes_backlogged", 0), 40) << final_status.dump();
     EXPECT_LE(final_status.value("duty_used_s", 1e9), 36.0) << final_status.dump();
+    // Once receipts flowed, live batches went with the 1-byte counter (and the gateway placed
+    // every one: the track below has no hole).
+    EXPECT_GT(final_status.value("short_counter_batches", 0), 0) << final_status.dump();
     ASSERT_TRUE(node.process->stop().clean()) << node.process->describe();
 
     const json tracks = get_json(gw.http, "/api/nodes/3/tracks");

@@ -28,26 +28,47 @@ WireFix walking_fix(double t_s) {
 
 using FixKey = std::pair<std::uint16_t, std::uint32_t>;  // track, t_10ms: a fix's identity at the gateway
 
-/// The gateway's side: hears frames (unless the air loses them), keeps each fix once, and answers
-/// a status or an ack with a receipt of the counters it accepted.
+/// The gateway's side, as gateway/ingest does it from the bytes on air: places the counter's low
+/// bits (8 or 16, by the frame's form) above the last counter it accepted and a wrapped key time
+/// next to the newest fix it stored of the track (refusing the frame when it has none), keeps
+/// each fix once, and answers a status or an ack with a receipt of the counters it accepted.
 struct SimGateway {
     std::set<std::uint32_t> accepted;
     std::map<FixKey, int> stored;  // how often each fix arrived
-    std::size_t duplicates = 0;
+    std::map<std::uint16_t, std::uint32_t> newest_time;  // per track
+    std::size_t duplicates = 0, refused = 0, short_counters = 0, wrapped_times = 0;
+    std::optional<PositionBatch> last_batch;  // the newest batch accepted, its times placed
 
     /// Returns the receipt to send back, if the frame calls for one.
     std::optional<Receipt> hear(const ScheduledFrame& f) {
+        const unsigned bits = f.form.short_counter ? 8 : 16;
+        const std::optional<std::uint32_t> last = accepted.empty() ? std::nullopt : std::optional(*accepted.rbegin());
+        const auto placed = reconstruct_counter(last, static_cast<std::uint16_t>(f.counter & ((1u << bits) - 1)), bits);
+        EXPECT_EQ(placed, std::optional(f.counter)) << "the gateway would misplace counter " << f.counter;
         EXPECT_FALSE(accepted.count(f.counter)) << "counter " << f.counter << " used twice";
-        accepted.insert(f.counter);
         if (f.type == FrameType::position_batch) {
             PositionBatch b;
-            EXPECT_FALSE(decode_position_batch(f.payload, b));
+            EXPECT_FALSE(decode_position_batch(f.payload, b, f.form.wrapped_time));
             EXPECT_EQ(b.fixes.size(), f.fixes);
+            if (b.key_time_wrapped) {
+                const auto ref = newest_time.find(b.track_id);
+                if (ref == newest_time.end() || !resolve_wrapped_time(b, ref->second)) {
+                    ++refused;  // not accepted: the next receipt shows the frame missing
+                    return std::nullopt;
+                }
+                ++wrapped_times;
+            }
+            if (f.form.short_counter) ++short_counters;
             for (const WireFix& w : b.fixes) {
                 if (stored[{b.track_id, w.t_10ms}]++ > 0) ++duplicates;
+                std::uint32_t& n = newest_time.try_emplace(b.track_id, w.t_10ms).first->second;
+                n = std::max(n, w.t_10ms);
             }
+            accepted.insert(f.counter);
+            last_batch = b;
             return std::nullopt;
         }
+        accepted.insert(f.counter);
         const std::uint32_t newest = *accepted.rbegin();
         Receipt r;
         r.newest_counter_low = static_cast<std::uint16_t>(newest);
@@ -146,12 +167,16 @@ TEST_P(SchedulerHour, NeverExceedsTheEu868BudgetAndNeverDrops) {
     EXPECT_EQ(s.stats().fixes_confirmed + s.fixes_held(), r.produced);
     EXPECT_GE(gw.stored.size(), s.stats().fixes_confirmed);
     EXPECT_EQ(gw.duplicates, 0u);
+    EXPECT_EQ(gw.refused, 0u);
     std::cout << "[ SF" << sf << " hour ] frames " << r.frames << " (statuses " << r.statuses << "), air time "
               << r.airtime_s << " s, worst window " << worst << " s, fixes at gateway " << gw.stored.size() << " / "
               << r.produced << ", largest batch " << r.max_batch << ", still held " << s.fixes_held() << "\n";
     if (sf == 7) {
         // SF7 carries a 1 Hz walk within the budget: nearly everything arrives within the hour.
         EXPECT_GT(gw.stored.size(), r.produced - 60);
+        const std::size_t batches = r.frames - r.statuses;
+        EXPECT_GT(gw.short_counters, batches * 9 / 10) << "receipts flow: batches take the 1-byte counter";
+        EXPECT_GT(gw.wrapped_times, batches * 9 / 10);
     } else {
         // SF12: the budget is the limit; batches are as large as they get.
         EXPECT_EQ(r.max_batch, 64u);
@@ -181,6 +206,9 @@ TEST(UplinkScheduler, LossyLinkWithA60SecondOutageDeliversEveryFixExactlyOnce) {
     EXPECT_EQ(s.stats().fixes_dropped, 0u);
     EXPECT_EQ(s.stats().fixes_confirmed, r.produced) << "each fix is confirmed exactly once";
     EXPECT_LE(worst_window_s(r.sent, 3600.0), 36.0 + 1e-9);
+    EXPECT_EQ(gw.refused, 0u);
+    EXPECT_GT(gw.short_counters, 0u);
+    EXPECT_GT(gw.wrapped_times, 0u);
     std::cout << "[ lossy ] " << r.produced << " fixes, " << r.frames << " frames, resent " << s.stats().fixes_resent
               << ", duplicates at the gateway " << gw.duplicates << "\n";
 }
@@ -237,16 +265,19 @@ TEST(UplinkScheduler, LiveFixesKeepFlowingWhileABacklogDrains) {
         const bool draining = s.queue_depth() > 0;
         if (auto f = s.poll(now, {})) {
             sent.push_back({now, f->airtime_s});
+            gw.last_batch.reset();
+            const auto receipt = gw.hear(*f);
             if (f->type == FrameType::position_batch) {
                 if (f->backlog) ++backlog_batches;
                 if (!f->backlog && draining) ++live_batches_while_draining;
-                PositionBatch b;
-                ASSERT_FALSE(decode_position_batch(f->payload, b));
-                if (b.track_id == 5) {
-                    for (const WireFix& w : b.fixes) worst_latency_s = std::max(worst_latency_s, now - made_at.at(w.t_10ms));
+                ASSERT_TRUE(gw.last_batch) << "a lossless link accepts every batch";
+                if (gw.last_batch->track_id == 5) {
+                    for (const WireFix& w : gw.last_batch->fixes) {
+                        worst_latency_s = std::max(worst_latency_s, now - made_at.at(w.t_10ms));
+                    }
                 }
             }
-            if (auto receipt = gw.hear(*f)) {
+            if (receipt) {
                 s.on_authentic_downlink();
                 s.on_receipt(*receipt);
             }
@@ -265,6 +296,74 @@ TEST(UplinkScheduler, LiveFixesKeepFlowingWhileABacklogDrains) {
     EXPECT_LE(worst_window_s(sent, 3600.0), 36.0 + 1e-9);
     std::cout << "[ drain ] backlog batches " << backlog_batches << " (" << old_track << " stored fixes), live batches "
               << live_batches_while_draining << " (" << live << " fixes), worst live latency " << worst_latency_s << " s\n";
+}
+
+// The compact forms (1-byte counter, 2-byte key time) go out only where the receipts prove the
+// gateway can place them, and stop where that proof runs out.
+TEST(UplinkScheduler, CompactFormsOnlyWhereReceiptsProveTheGatewayCanPlaceThem) {
+    UplinkSchedulerConfig c;
+    c.region = RadioRegion::none;
+    c.status_interval_s = 1e6;             // one status, at the start
+    c.statuses_until_down = 1000000;       // no receipts, and still up
+    c.unconfirmed_frames_for_status = 1000000;
+    UplinkScheduler s(c);
+    ASSERT_EQ(s.poll(0.0, {})->type, FrameType::status);  // counter 0
+    std::map<std::uint32_t, ScheduledFrame> sent;           // by counter
+    double now = 200.0;
+    auto next_batch = [&] {
+        s.add_fix(1, false, walking_fix(now));
+        auto f = s.poll(now, {});
+        now += 1.0;
+        EXPECT_TRUE(f && f->type == FrameType::position_batch && f->fixes == 1);
+        sent[f->counter] = *f;
+        return *f;
+    };
+    const ScheduledFrame first = next_batch();  // counter 1: nothing confirmed yet
+    EXPECT_EQ(first.form, FrameForm{});
+    Receipt r;
+    r.newest_counter_low = 1;
+    r.earlier = 1;  // counter 0 too
+    s.on_authentic_downlink();
+    s.on_receipt(r);
+    const ScheduledFrame second = next_batch();  // counter 2, fix at 201 s: both forms
+    EXPECT_EQ(second.form, (FrameForm{true, true}));
+    // Without further receipts the short counter lasts while within 255 of counter 1, the
+    // wrapped time while within 327.67 s of the confirmed fix (200 s).
+    std::optional<std::uint32_t> last_short, last_wrapped;
+    for (int i = 0; i < 400; ++i) {
+        const ScheduledFrame f = next_batch();
+        if (f.form.short_counter) last_short = f.counter;
+        if (f.form.wrapped_time) last_wrapped = f.counter;
+    }
+    EXPECT_EQ(last_short, 256u);
+    // Counter n carries the fix at 199 + n s; the last within 32767 ticks of 200 s is at 527 s.
+    EXPECT_EQ(last_wrapped, 328u);
+    EXPECT_EQ(s.stats().short_counter_frames, 255u);
+    // A receipt that shows counter 300 and none of the 31 before it: frames 2..299 are missing
+    // and go again as backlog, in the long time form; the live track takes the compact forms
+    // again, now proved against counter 300.
+    r.newest_counter_low = 300;
+    r.earlier = 0;
+    s.on_authentic_downlink();
+    s.on_receipt(r);
+    EXPECT_GT(s.queue_depth(), 250u);
+    std::size_t backlog = 0, live = 0;
+    for (int i = 0; i < 40; ++i) {
+        s.add_fix(1, false, walking_fix(now));
+        for (int k = 0; k < 2; ++k) {
+            auto f = s.poll(now, {});
+            if (!f) continue;
+            EXPECT_FALSE(f->backlog && f->form.wrapped_time) << "a re-sent batch never wraps its time";
+            if (f->backlog) ++backlog;
+            if (!f->backlog) {
+                ++live;
+                EXPECT_EQ(f->form.short_counter, f->counter - 300 <= 255);
+            }
+        }
+        now += 1.0;
+    }
+    EXPECT_GT(backlog, 0u);
+    EXPECT_GT(live, 0u);
 }
 
 TEST(UplinkScheduler, BoundedQueueDropsTheOldestAndCountsThem) {
@@ -307,7 +406,8 @@ TEST(UplinkScheduler, ABatchHoldsOneTrackAndFlagWithIncreasingTimes) {
         if (auto f = s.poll(1.0 + i, {})) {
             ASSERT_EQ(f->type, FrameType::position_batch);
             PositionBatch b;
-            ASSERT_FALSE(decode_position_batch(f->payload, b));
+            ASSERT_FALSE(decode_position_batch(f->payload, b, f->form.wrapped_time));
+            ASSERT_FALSE(f->form.wrapped_time) << "no receipt yet: the long form";
             batches.push_back(b);
         }
     }

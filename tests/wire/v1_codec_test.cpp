@@ -81,6 +81,29 @@ TEST(WireV1Golden, SingleFixFrame) {
     EXPECT_EQ(sealed(FrameType::position_batch, 0x00012345, payload), "210745230eb960a413ed08102066fed6ca");
 }
 
+// The compact single fix: 1-byte counter (header bit 4) and the key time as its low 16 bits
+// (bit 3), an hour into the run: 16 bytes.
+TEST(WireV1Golden, CompactSingleFixFrame) {
+    PositionBatch b = single_fix();
+    b.fixes[0].t_10ms = 360000;  // 3600 s: low 16 bits 0x7e40
+    b.key_time_wrapped = true;
+    const auto payload = encode_position_batch(b);
+    EXPECT_EQ(to_hex(payload), "0e407ea413ed081020");
+    const auto frame = seal_frame(FrameType::position_batch, 7, 0x00012345, payload, test_key(), {true, true});
+    // MIC checked with `openssl mac` over B0 526b000700452301000000000000000c ‖ the 12 frame bytes.
+    EXPECT_EQ(to_hex(frame), "3907450e407ea413ed0810205d2fbca5");
+    EXPECT_EQ(frame.size(), 16u);
+    Envelope env;
+    ASSERT_FALSE(open_envelope(frame, env));
+    EXPECT_EQ(env.form, (FrameForm{true, true}));
+    EXPECT_EQ(env.counter_low, 0x45);
+    PositionBatch back;
+    ASSERT_FALSE(decode_position_batch(env.payload, back, true));
+    EXPECT_EQ(back.fixes[0].t_10ms, 0x7e40u);
+    ASSERT_TRUE(resolve_wrapped_time(back, 359900));  // the gateway's newest fix: 1 s earlier
+    EXPECT_EQ(back.fixes, b.fixes);
+}
+
 TEST(WireV1Golden, WalkingBatch) {
     const auto payload = encode_position_batch(walk());
     EXPECT_EQ(sealed(FrameType::position_batch, 42, payload),
@@ -108,9 +131,25 @@ TEST(WireV1Size, MeasuredFrameSizes) {
     const auto ten = seal_frame(FrameType::position_batch, 7, 1, encode_position_batch(walk()), test_key());
     std::cout << "single fix at 123 s: " << one.size() << " bytes, at 1 h: " << one_late.size()
               << " bytes; 10 walking fixes: " << ten.size() << " bytes\n";
+    // The compact forms the node uses once receipts flow (a 1-byte counter; from 163 s on the
+    // key time as its low 16 bits).
+    const auto one_compact = seal_frame(FrameType::position_batch, 7, 1, encode_position_batch(single_fix()), test_key(),
+                                        {true, false});
+    late.key_time_wrapped = true;
+    const auto one_late_compact = seal_frame(FrameType::position_batch, 7, 1, encode_position_batch(late), test_key(),
+                                             {true, true});
+    PositionBatch ten_wrapped = walk();
+    ten_wrapped.key_time_wrapped = true;
+    const auto ten_compact = seal_frame(FrameType::position_batch, 7, 1, encode_position_batch(ten_wrapped), test_key(),
+                                        {true, true});
+    std::cout << "compact: single fix at 123 s " << one_compact.size() << " bytes, at 1 h " << one_late_compact.size()
+              << " bytes; 10 walking fixes " << ten_compact.size() << " bytes\n";
     EXPECT_EQ(one.size(), 17u);
     EXPECT_EQ(one_late.size(), 18u);
     EXPECT_LE(ten.size(), 48u);
+    EXPECT_EQ(one_compact.size(), 16u);
+    EXPECT_EQ(one_late_compact.size(), 16u);
+    EXPECT_EQ(ten_compact.size(), 45u);
     LoraModulation sf7;
     EXPECT_NEAR(time_on_air_s(sf7, ten.size()) * 1e3, 92.4, 0.1);  // 47 bytes at SF7/125 kHz
     // LoRa codes the payload in blocks of 4 SF bits: the single fix's extra bytes cost no air time.
@@ -151,6 +190,24 @@ TEST(WireV1Envelope, RefusesOtherVersionsTypesAndIds) {
     huge[0] = 0x21;
     EXPECT_EQ(open_envelope(huge, env), WireError::too_long);
     EXPECT_THROW(seal_frame(FrameType::status, 0, 1, {}, test_key()), std::invalid_argument);
+    // The compact-form bits belong to position batches only.
+    EXPECT_THROW(seal_frame(FrameType::status, 7, 1, encode_status(status()), test_key(), {true, false}),
+                 std::invalid_argument);
+    EXPECT_THROW(seal_frame(FrameType::command_ack, 7, 1, encode_ack({1, AckResult::done}), test_key(), {false, true}),
+                 std::invalid_argument);
+    for (std::uint8_t bit : {kHeaderShortCounter, kHeaderWrappedTime}) {
+        auto flagged = frame;
+        flagged[0] |= bit;
+        EXPECT_EQ(open_envelope(flagged, env), WireError::bad_type);
+    }
+    auto type7 = frame;
+    type7[0] = 0x27;
+    EXPECT_EQ(open_envelope(type7, env), WireError::bad_type);
+    // A short-counter frame is one byte shorter at the least: 7 bytes.
+    const std::vector<std::uint8_t> short_min{0x31, 0x07, 0x01, 0, 0, 0, 0};
+    EXPECT_FALSE(open_envelope(short_min, env));
+    EXPECT_TRUE(env.payload.empty());
+    EXPECT_EQ(open_envelope(std::span(short_min).first(6), env), WireError::too_short);
 }
 
 TEST(WireV1RoundTrip, Messages) {
@@ -336,6 +393,53 @@ TEST(WireV1Counter, ReconstructsAcrossTheWrap) {
     EXPECT_EQ(reconstruct_counter(0xFFFF0000u, 0xFFFF), 0xFFFFFFFFu);
     EXPECT_FALSE(reconstruct_counter(0xFFFFFFFFu, 0x0000));  // exhausted
     EXPECT_FALSE(reconstruct_counter(0xFFFF1234u, 0x1234));
+    // The 8-bit form (the short counter).
+    EXPECT_EQ(reconstruct_counter(0x1234u, 0x35, 8), 0x1235u);
+    EXPECT_EQ(reconstruct_counter(0x12FFu, 0x02, 8), 0x1302u);  // across its wrap
+    EXPECT_EQ(reconstruct_counter(0x1234u, 0x34, 8), 0x1334u);  // the same low bits: the next round
+    EXPECT_EQ(reconstruct_counter(0x1234u, 0x33, 8), 0x1333u);  // 255 ahead: the farthest it reaches
+    EXPECT_EQ(reconstruct_counter(std::nullopt, 0x1FF, 8), 0xFFu);  // only the low bits count
+    EXPECT_FALSE(reconstruct_counter(0xFFFFFFF0u, 0x05, 8));
+}
+
+TEST(WireV1Position, WrappedKeyTimeIsPlacedNearestItsReference) {
+    PositionBatch b = walk(3);  // times 360000, 360100, 360200 (low 16 bits 0x7e40...)
+    b.key_time_wrapped = true;
+    const std::vector<WireFix> truth = b.fixes;
+    PositionBatch d;
+    ASSERT_FALSE(decode_position_batch(encode_position_batch(b), d, true));
+    EXPECT_TRUE(d.key_time_wrapped);
+    EXPECT_EQ(d.fixes[0].t_10ms, 360000u & 0xFFFF);
+    EXPECT_EQ(d.fixes[2].t_10ms - d.fixes[0].t_10ms, 200u);  // the deltas ride along
+    for (std::int64_t off : {-kWrappedTimeReach10ms, std::int64_t{-1}, std::int64_t{0}, std::int64_t{5000},
+                             kWrappedTimeReach10ms}) {
+        PositionBatch r = d;
+        ASSERT_TRUE(resolve_wrapped_time(r, static_cast<std::uint32_t>(360000 + off))) << off;
+        EXPECT_EQ(r.fixes, truth) << "reference " << off << " ticks from the key time";
+        EXPECT_FALSE(r.key_time_wrapped);
+    }
+    // Past the reach the nearest value is a wrap away: this is why the node sends the form only
+    // within reach of everything the gateway may hold.
+    PositionBatch far = d;
+    ASSERT_TRUE(resolve_wrapped_time(far, 360000 + kWrappedTimeReach10ms + 2));
+    EXPECT_EQ(far.fixes[0].t_10ms, 360000u + 65536u);
+    // A result below 0 or above 2^32 - 1 is refused.
+    PositionBatch early;
+    early.fixes.push_back({0xFFF0, 0, 0, 0, 0, false});
+    early.key_time_wrapped = true;
+    EXPECT_FALSE(resolve_wrapped_time(early, 5));
+    EXPECT_TRUE(early.key_time_wrapped);
+    PositionBatch late;
+    late.fixes.push_back({0x0010, 0, 0, 0, 0, false});
+    late.key_time_wrapped = true;
+    EXPECT_FALSE(resolve_wrapped_time(late, 0xFFFFFFF0u));
+    // A batch in the long form is left alone.
+    PositionBatch plain = walk(2);
+    EXPECT_TRUE(resolve_wrapped_time(plain, 5));
+    EXPECT_EQ(plain.fixes, walk(2).fixes);
+    // Cut inside the 2-byte key time: too short.
+    const auto bytes = encode_position_batch(b);
+    EXPECT_EQ(decode_position_batch(std::span(bytes).first(2), d, true), WireError::too_short);
 }
 
 }  // namespace

@@ -18,11 +18,12 @@ std::vector<std::uint8_t> status_frame(std::uint32_t counter, std::uint16_t node
     return seal_frame(FrameType::status, node, counter, encode_status(s), key);
 }
 
-std::vector<std::uint8_t> batch_frame(std::uint32_t counter) {
+std::vector<std::uint8_t> batch_frame(std::uint32_t counter, FrameForm form = {}) {
     PositionBatch b;
     b.track_id = 2;
-    for (std::uint32_t k = 0; k < 5; ++k) b.fixes.push_back({1000 + 100 * k, static_cast<std::int32_t>(140 * k), 5, 0, 64, k == 4});
-    return seal_frame(FrameType::position_batch, 7, counter, encode_position_batch(b), test_key());
+    b.key_time_wrapped = form.wrapped_time;
+    for (std::uint32_t k = 0; k < 5; ++k) b.fixes.push_back({70000 + 100 * k, static_cast<std::int32_t>(140 * k), 5, 0, 64, k == 4});
+    return seal_frame(FrameType::position_batch, 7, counter, encode_position_batch(b), test_key(), form);
 }
 
 KeyTable table_with_node7(std::optional<std::uint32_t> last = std::nullopt) {
@@ -43,6 +44,38 @@ TEST(WireV1Verifier, AcceptsAndAdvancesTheCounter) {
     EXPECT_TRUE(b.fixes[4].stationary);
     EXPECT_TRUE(verify_frame(status_frame(5), Direction::uplink, t).accepted);  // lost frames 1..4 are fine
     EXPECT_EQ(t[7].last_counter, 5u);
+}
+
+TEST(WireV1Verifier, ShortCounterIsPlacedAboveTheLastAccepted) {
+    KeyTable t = table_with_node7(0x12F0u);
+    const auto f = batch_frame(0x1301, {true, true});  // on air: 0x01, 17 past the last
+    const Verdict v = verify_frame(f, Direction::uplink, t);
+    ASSERT_TRUE(v.accepted);
+    EXPECT_EQ(v.counter, 0x1301u);
+    EXPECT_EQ(t[7].last_counter, 0x1301u);
+    const auto& b = std::get<PositionBatch>(v.payload);
+    EXPECT_TRUE(b.key_time_wrapped);  // placed by the caller, who knows the track
+    EXPECT_EQ(b.fixes[0].t_10ms, 70000u & 0xFFFF);
+    // Heard again: a replay, found one 256-round back.
+    const Verdict again = verify_frame(f, Direction::uplink, t);
+    EXPECT_EQ(again.reason, RejectReason::replay);
+    EXPECT_EQ(again.counter, 0x1301u);
+    // More than 255 ahead of the last accepted counter a short counter is placed in the wrong
+    // round, and the MIC says so (the node never sends it there).
+    KeyTable behind = table_with_node7(0x1000u);
+    EXPECT_EQ(verify_frame(batch_frame(0x1101, {true, false}), Direction::uplink, behind).reason, RejectReason::mic);
+    EXPECT_EQ(behind[7].last_counter, 0x1000u);
+    // Without a last accepted counter (a new database) it cannot be placed at all.
+    KeyTable fresh = table_with_node7();
+    EXPECT_EQ(verify_frame(batch_frame(0x05, {true, false}), Direction::uplink, fresh).reason, RejectReason::mic);
+    EXPECT_FALSE(fresh[7].last_counter);
+    // Every bit flip of a compact frame is refused, the header's form bits included.
+    KeyTable ok = table_with_node7(0x12F0u);
+    for (std::size_t bit = 0; bit < f.size() * 8; ++bit) {
+        auto flipped = f;
+        flipped[bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
+        EXPECT_FALSE(verify_frame(flipped, Direction::uplink, ok).accepted) << "bit " << bit;
+    }
 }
 
 TEST(WireV1Verifier, RejectsReplays) {
