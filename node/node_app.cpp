@@ -54,7 +54,7 @@ Calibration load_calibration(const std::filesystem::path& file) {
 std::unique_ptr<NavPipeline> make_node_pipeline(const NodeConfig& c, const Calibration& calibration) {
     // validate() has checked every name, so nothing here can come back empty. A gyro-calibrated
     // unit weighs its starting rest against the calibration instead of replacing it.
-    return make_pipeline(c.nav, build_estimator(c.algorithm, c.use_mag), *parse_vehicle(c.vehicle), c.rate_hz,
+    return make_pipeline(c.nav, build_estimator(effective_algorithm(c), c.use_mag), *parse_vehicle(c.vehicle), c.rate_hz,
                          *parse_mounting_deg(c.mounting), gyro_bias_prior_sigma_rads(calibration));
 }
 

@@ -83,6 +83,12 @@ NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig c) {
     return c;
 }
 
+std::string effective_algorithm(const NodeConfig& c) {
+    if (!c.algorithm.empty()) return c.algorithm;
+    const auto vehicle = parse_vehicle(c.vehicle);
+    return std::string(default_estimator_for(vehicle.value_or(Vehicle::board), c.use_mag));
+}
+
 void validate(const NodeConfig& c) {
     if (c.node_id == 0) throw ConfigError("--node-id (node_id) must be 1..65535");
     if (!(c.rate_hz >= 20.0 && c.rate_hz <= 1000.0)) {
@@ -115,18 +121,19 @@ void validate(const NodeConfig& c) {
     }
     if (c.radio_reset < 0 || c.radio_dio0 < 0) throw ConfigError("--reset/--dio0 (radio_reset/radio_dio0) must be line offsets");
     validate(c.lora);
-    if (!find_estimator(c.algorithm)) {
+    if (!parse_vehicle(c.vehicle)) throw ConfigError("--vehicle (vehicle) must be board, foot or free, got '" + c.vehicle + "'");
+    const std::string algorithm = effective_algorithm(c);
+    if (!find_estimator(algorithm)) {
         std::string known;
         for (const auto& e : estimator_registry()) known += (known.empty() ? "" : ", ") + std::string(e.name);
-        throw ConfigError("--algorithm (algorithm): unknown estimator '" + c.algorithm + "' (known: " + known + ")");
+        throw ConfigError("--algorithm (algorithm): unknown estimator '" + algorithm + "' (known: " + known + ")");
     }
-    if (!c.use_mag && !find_estimator(c.algorithm)->has_imu_variant()) {
-        throw ConfigError("--no-mag (use_mag): " + c.algorithm + " needs the magnetometer");
+    if (!c.use_mag && !find_estimator(algorithm)->has_imu_variant()) {
+        throw ConfigError("--no-mag (use_mag): " + algorithm + " needs the magnetometer");
     }
     if (c.nav != "strapdown" && c.nav != "thesis") {
         throw ConfigError("--nav (nav) must be strapdown or thesis, got '" + c.nav + "'");
     }
-    if (!parse_vehicle(c.vehicle)) throw ConfigError("--vehicle (vehicle) must be board, foot or free, got '" + c.vehicle + "'");
     if (!parse_mounting_deg(c.mounting)) {
         throw ConfigError("--mounting (mounting) must be ROLL,PITCH,YAW in degrees, got '" + c.mounting + "'");
     }

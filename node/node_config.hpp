@@ -31,7 +31,9 @@ struct NodeConfig {
     double fix_rate_hz = 1.0;          ///< position fixes sent per second
     std::filesystem::path log_dir = ".";  ///< where recordings are written
     std::uint64_t seed = 1;            ///< simulated IMU noise seed
-    std::string algorithm{kDefaultEstimator};  ///< orientation estimator (registry name)
+    /// Orientation estimator (registry name); empty: the vehicle's default,
+    /// default_estimator_for(vehicle, use_mag) (effective_algorithm).
+    std::string algorithm;
     std::string nav = "strapdown";             ///< navigation pipeline: strapdown or thesis
     std::string vehicle = "board";             ///< board, foot or free (strapdown constraints)
     std::string mounting = "0,0,0";            ///< sensor-to-vehicle ROLL,PITCH,YAW [deg]
@@ -56,5 +58,7 @@ NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig base);
 
 /// Checks ranges and combinations; throws ConfigError naming the flag and its config key.
 void validate(const NodeConfig& c);
+/// The estimator the node runs: `algorithm`, or the vehicle's default when it is empty.
+std::string effective_algorithm(const NodeConfig& c);
 
 }  // namespace reckon::node

@@ -90,7 +90,8 @@ void add_run_flags(CLI::App* run, RunFlags& f) {
     run->add_option("--fix-rate", f.fix_rate_hz, "fixes sent per second (config: fix_rate_hz; default 1)");
     run->add_option("--log-dir", f.log_dir, "directory for raw recordings (config: log_dir; default .)");
     run->add_option("--algorithm", f.algorithm,
-                    "orientation estimator (config: algorithm; default " + std::string(kDefaultEstimator) + ")");
+                    "orientation estimator (config: algorithm; default: tilt on a board with the magnetometer, else " +
+                        std::string(kDefaultEstimator) + ")");
     run->add_option("--nav", f.nav, "navigation pipeline: strapdown or thesis (config: nav; default strapdown)");
     run->add_option("--vehicle", f.vehicle, "board, foot or free (config: vehicle; default board)");
     run->add_option("--mounting", f.mounting, "sensor-to-vehicle ROLL,PITCH,YAW in degrees (config: mounting; default 0,0,0)");

@@ -9,6 +9,7 @@
 #include "common/calib/mag_minmax.hpp"
 #include "common/fusion/estimator_registry.hpp"
 #include "common/nav/gyro_bias_prior.hpp"
+#include "common/nav/pipelines.hpp"
 #include "common/sim/experiments.hpp"
 #include "common/sim/imu_error_model.hpp"
 #include "common/sim/simulated_imu.hpp"
@@ -131,9 +132,8 @@ ExperimentResult run_experiment(const std::string& experiment, const std::string
     return run_experiment_all(experiment, {algorithm}, options).front();
 }
 
-// Over seeds 1-4 Madgwick had the lowest mean displacement and turn errors of the recursive
-// estimators through strapdown (reckon was better on seed 1 alone); it is also the one the foot
-// profile was tuned with.
-std::string default_study_algorithm() { return std::string(kDefaultEstimator); }
+// The study's runs are boards with a magnetometer: the board's default (tilt, which over seeds
+// 1-4 has the lowest displacement, turn and final errors through strapdown).
+std::string default_study_algorithm() { return std::string(default_estimator_for(Vehicle::board, true)); }
 
 }  // namespace reckon

@@ -69,7 +69,17 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
         }
     }
     s.gyro_rads = gyro_vehicle - gyro_bias_rads_;
-    s.acc_mps2 = params_.mounting * raw.acc_mps2;
+    const Eigen::Vector3d acc_vehicle = params_.mounting * raw.acc_mps2;
+    if (initial_rest_ && params_.level_start_max_tilt_rad > 0.0) {
+        // The offset is the mean so far, from the first sample on, so that the estimator
+        // initialises and settles level instead of on the offset's false tilt. z stays: the
+        // learnt local gravity absorbs its offset and scale.
+        initial_acc_mean_ += (acc_vehicle - initial_acc_mean_) / static_cast<double>(initial_gyro_count_);
+        const double horizontal = std::hypot(initial_acc_mean_.x(), initial_acc_mean_.y());
+        const bool level = std::atan2(horizontal, initial_acc_mean_.z()) <= params_.level_start_max_tilt_rad;
+        acc_offset_mps2_ = level ? Eigen::Vector3d(initial_acc_mean_.x(), initial_acc_mean_.y(), 0.0) : Eigen::Vector3d::Zero();
+    }
+    s.acc_mps2 = acc_vehicle - acc_offset_mps2_;
     if (raw.mag_uT) s.mag_uT = params_.mounting * *raw.mag_uT;
 
     // The detector judges the window ending with this sample, before the estimator sees it, so
@@ -95,6 +105,7 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
         const double weight = params_.gyro_bias_learning_rate * dt / params_.zero_velocity.window_s;
         gyro_bias_rads_ += std::min(1.0, weight) * detector_.mean_gyro_rads();
     }
+
 
     // Queue this sample; the estimator takes the oldest one once `delay` newer ones confirm
     // (or refute) that it was taken at rest.

@@ -63,6 +63,14 @@ struct NavigatorParams {
     /// calibration to about 0.002 deg/s, and 0.005 deg/s over a 24 s gyro-only push is 0.1 deg of
     /// tilt, 0.02 m/s^2 of false acceleration. Infinity: raw samples, the rest's mean is the bias.
     double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity();
+    /// Ground vehicle on level ground: it stands level at its starting rest, so the horizontal
+    /// specific force read there is the accelerometer's offset (with the cross-axis share of
+    /// gravity), not tilt, and it is taken off every sample: the thesis's single-position offset,
+    /// learnt from the run itself. Left as tilt, a 60 mg offset (the MPU-9250's tolerance) or
+    /// 2 % cross-axis is 1-3.5 deg of false tilt, which the magnetic dip turns into about as
+    /// much heading error. Not applied when the starting rest reads more tilt than this [rad]
+    /// (the vehicle did not start level); 0: off.
+    double level_start_max_tilt_rad = 0.0;
     /// At a motion onset, integrate again from the start of the detector's window (the motion
     /// began up to a window before the detector saw it); false: from the onset sample only.
     bool onset_lookback = true;
@@ -94,6 +102,8 @@ public:
 
     double gravity_mps2() const noexcept { return gravity_mps2_; }
     const Eigen::Vector3d& gyro_bias_rads() const noexcept { return gyro_bias_rads_; }
+    /// The accelerometer offset taken off every sample (vehicle frame; level_start_max_tilt_rad).
+    const Eigen::Vector3d& acc_offset_mps2() const noexcept { return acc_offset_mps2_; }
 
 private:
     std::unique_ptr<Estimator> estimator_;
@@ -112,6 +122,8 @@ private:
     Eigen::Vector3d initial_gyro_mean_{0, 0, 0};
     Eigen::Vector3d initial_gyro_m2_{0, 0, 0};
     std::size_t initial_gyro_count_ = 0;
+    Eigen::Vector3d initial_acc_mean_{0, 0, 0};  ///< vehicle-frame specific force over the starting rest
+    Eigen::Vector3d acc_offset_mps2_{0, 0, 0};   ///< the level-start offset (x, y; z is left to gravity)
     std::optional<SegmentCorrection> correction_;
     struct Delayed {
         ImuSample sample;

@@ -1,5 +1,6 @@
 #include "common/nav/pipelines.hpp"
 
+#include "common/fusion/default_estimator.hpp"
 #include "common/nav/thesis_navigator.hpp"
 
 #include <algorithm>
@@ -28,6 +29,9 @@ NavigatorParams strapdown_params(Vehicle v, double sample_rate_hz) {
     switch (v) {
         case Vehicle::board:
             p.ground_vehicle_constraint = true;
+            // Boards and scooters stand on level ground (the constraint above assumes it too):
+            // up to 0.1 rad (5.7 deg) at the start is the accelerometer's offset, more is a slope.
+            p.level_start_max_tilt_rad = 0.1;
             break;
         case Vehicle::foot:
             // A stance lasts a few tenths of a second and the foot stops abruptly from walking
@@ -51,6 +55,10 @@ NavigatorParams strapdown_params(Vehicle v, double sample_rate_hz) {
             break;
     }
     return p;
+}
+
+std::string_view default_estimator_for(Vehicle v, bool use_magnetometer) noexcept {
+    return v == Vehicle::board && use_magnetometer ? std::string_view("tilt") : kDefaultEstimator;
 }
 
 std::unique_ptr<NavPipeline> make_pipeline(std::string_view nav, std::unique_ptr<Estimator> estimator, Vehicle v,

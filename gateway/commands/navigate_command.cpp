@@ -20,10 +20,11 @@
 namespace reckon::gateway {
 NavigateCommand::NavigateCommand(CLI::App& app)
     : sub_(app.add_subcommand("navigate", "dead-reckon a recorded IMU CSV into a track")) {
-    algorithm_ = std::string(kDefaultEstimator);
     sub_->add_option("--input", input_, "IMU CSV t,gx,gy,gz,ax,ay,az,mx,my,mz (s, rad/s, m/s^2, uT), or a node's raw log");
     sub_->add_option("--output", output_, "track CSV t,x,y,z,vx,vy,vz,qw,qx,qy,qz,stationary (ENU m from the start)");
-    sub_->add_option("--algorithm", algorithm_, "orientation estimator (default " + algorithm_ + "; see fuse --list)");
+    sub_->add_option("--algorithm", algorithm_,
+                     "orientation estimator (default: tilt on a board with the magnetometer, else " +
+                         std::string(kDefaultEstimator) + "; see fuse --list)");
     sub_->add_option("--nav", nav_, "pipeline: strapdown (default: ZUPT, de-drift, constraints) or thesis (equations 37-39)");
     sub_->add_option("--vehicle", vehicle_, "board (default; ground-vehicle constraint), foot (stance updates), free");
     sub_->add_option("--mounting", mounting_, "sensor-to-vehicle rotation ROLL,PITCH,YAW in degrees (default 0,0,0: x forward, z up)");
@@ -40,6 +41,10 @@ int NavigateCommand::run() {
         if (output_.empty()) throw UsageError("--output is required");
         std::error_code ec;
         if (std::filesystem::equivalent(input_, output_, ec)) throw UsageError("--output must not be the --input file");
+        const auto v = parse_vehicle(vehicle_);
+        if (!v) throw UsageError("--vehicle '" + vehicle_ + "': expected board, foot or free");
+        vehicle = *v;
+        if (algorithm_.empty()) algorithm_ = std::string(default_estimator_for(vehicle, !no_mag_));
         const EstimatorInfo* info = find_estimator(algorithm_);
         if (!info) {
             std::string known;
@@ -48,9 +53,6 @@ int NavigateCommand::run() {
         }
         if (no_mag_ && !info->has_imu_variant()) throw UsageError(algorithm_ + " needs the magnetometer: it has no --no-mag variant");
         if (nav_ != "strapdown" && nav_ != "thesis") throw UsageError("--nav '" + nav_ + "': expected strapdown or thesis");
-        const auto v = parse_vehicle(vehicle_);
-        if (!v) throw UsageError("--vehicle '" + vehicle_ + "': expected board, foot or free");
-        vehicle = *v;
         if (!mounting_.empty()) {
             const auto m = parse_mounting_deg(mounting_);
             if (!m) throw UsageError("--mounting '" + mounting_ + "': expected ROLL,PITCH,YAW in degrees, e.g. 0,0,90");

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace reckon {
@@ -21,7 +22,7 @@ struct Summary {
 
 // The eleven experiments of the thesis through the strapdown pipeline with its default estimator,
 // averaged over the simulated units of seeds 1-4 (one seed alone is one unit's luck).
-Summary study(StudyOptions options) {
+Summary study(StudyOptions options, const std::string& algorithm = default_study_algorithm()) {
     Summary s;
     const auto names = sim::experiment_names();
     const double n = static_cast<double>(names.size()) * 4.0;
@@ -29,7 +30,7 @@ Summary study(StudyOptions options) {
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
         options.seed = seed;
         for (std::size_t i = 0; i < names.size(); ++i) {
-            const ExperimentResult r = run_experiment(names[i], default_study_algorithm(), options);
+            const ExperimentResult r = run_experiment(names[i], algorithm, options);
             EXPECT_FALSE(r.track.empty()) << names[i];
             s.displacement_pct += r.error.displacement_pct / n;
             s.turn_pct += r.error.turn_pct / n;
@@ -46,19 +47,18 @@ Summary study(StudyOptions options) {
 }
 
 TEST(ExperimentStudy, StrapdownWithEveryPartCalibratedMeetsAllTargets) {
-    // Issue 4's targets with the magnetometer (ellipsoid, calib-mag), the accelerometer
-    // (ellipsoid) and the gyro (still-mean over calib-accel's poses) calibrated, the navigator
-    // weighing its starting rest against the gyro calibration: seeds 1-4 measured
-    // 0.35 / 0.54 / 1.10 % (displacement, turn, final), every experiment's seed-mean <= 0.97 %
-    // (line-28's turn error; 1.66 % without the gyro calibration).
+    // With the magnetometer (ellipsoid, calib-mag), the accelerometer (ellipsoid) and the gyro
+    // (still-mean over calib-accel's poses) calibrated, the navigator weighing its starting rest
+    // against the gyro calibration, the board's default estimator (tilt): seeds 1-4 measured
+    // 0.23 / 0.31 / 0.58 % (displacement, turn, final), every experiment's seed-mean <= 0.40 %.
     StudyOptions o;
     o.accel_calibration = "ellipsoid";
     o.gyro_calibration = "still-mean";
     const Summary s = study(o);
-    EXPECT_LE(s.displacement_pct, 0.5);
-    EXPECT_LE(s.turn_pct, 1.0);
-    EXPECT_LE(s.final_pct, 2.0);
-    EXPECT_LE(s.worst_experiment_mean_pct, 1.5);
+    EXPECT_LE(s.displacement_pct, 0.3);
+    EXPECT_LE(s.turn_pct, 0.4);
+    EXPECT_LE(s.final_pct, 0.7);
+    EXPECT_LE(s.worst_experiment_mean_pct, 0.5);
 }
 
 TEST(ExperimentStudy, GyroStillMeanCalibrationComesFromTheAccelerometerPoses) {
@@ -76,31 +76,42 @@ TEST(ExperimentStudy, GyroStillMeanCalibrationComesFromTheAccelerometerPoses) {
     EXPECT_FALSE(std::isfinite(simulate_study_run("line-4", Calibration{}, o).gyro_bias_prior_sigma_rads));
 }
 
-TEST(ExperimentStudy, StrapdownWithCalibratedAccelerometerMeetsTurnAndFinalTargets) {
-    // Issue 4's targets: mean displacement <= 0.5 %, mean turn <= 1 %, no experiment over 1.5 %,
-    // mean final position <= 2 %. With the accelerometer six-position calibration added to the
-    // magnetometer's (both from simulated calibration motions of the same unit), seeds 1-4
-    // measured 0.72 / 0.88 / 1.93 % (displacement, turn, final), worst experiment 2.61 %: the
-    // displacement and worst-case targets are not reached yet and are pinned at their measured
-    // level so that they cannot regress.
+TEST(ExperimentStudy, StrapdownWithTheMagnetometerCalibratedMeetsAllTargets) {
+    // Issue 4's condition and targets: the magnetometer calibrated by an ellipsoid fit on a
+    // simulated figure-eight, everything else as the datasheet unit comes (+-3 % accelerometer
+    // scale, +-2 % cross-axis, +-60 mg offset, +-5 deg/s gyro bias); the strapdown pipeline with
+    // its defaults (board: level start, tilt). Mean displacement <= 0.5 %, mean turn <= 1 %, no
+    // experiment over 1.5 %, mean final position <= 2 %. Seeds 1-4 measured 0.36 / 0.54 / 0.84 %,
+    // worst experiment 0.88 % (line-28's turn error), worst single run 1.27 % (seeds 5-8, not
+    // used to choose anything: 0.37 / 0.59 / 0.95 %, worst experiment 0.97 %). The thesis's best
+    // was 3.72 %.
+    const Summary s = study(StudyOptions{});
+    EXPECT_LE(s.displacement_pct, 0.5);
+    EXPECT_LE(s.turn_pct, 1.0);
+    EXPECT_LE(s.final_pct, 2.0);
+    EXPECT_LE(s.worst_experiment_mean_pct, 1.5);
+}
+
+TEST(ExperimentStudy, SixPositionAccelerometerCalibrationImprovesOnTheMagnetometerAlone) {
+    // Seeds 1-4 measured 0.23 / 0.31 / 0.58 %, worst experiment 0.40 %.
     StudyOptions o;
     o.accel_calibration = "six-position";
     const Summary s = study(o);
-    EXPECT_LE(s.turn_pct, 1.0);
-    EXPECT_LE(s.final_pct, 2.0);
-    EXPECT_LE(s.displacement_pct, 0.8);
-    EXPECT_LE(s.worst_pct, 2.8);
+    EXPECT_LE(s.displacement_pct, 0.3);
+    EXPECT_LE(s.turn_pct, 0.4);
+    EXPECT_LE(s.final_pct, 0.7);
+    EXPECT_LE(s.worst_experiment_mean_pct, 0.5);
 }
 
-TEST(ExperimentStudy, StrapdownWithRawAccelerometerAtItsMeasuredLevel) {
-    // Only the magnetometer calibrated (the datasheet unit's +-3 % accelerometer scale, +-2 %
-    // cross-axis and +-60 mg offset left in): seeds 1-4 measured 1.04 / 1.55 / 3.09 %, worst
-    // 4.59 %. The thesis's best was 3.72 %.
-    const Summary s = study(StudyOptions{});
-    EXPECT_LE(s.displacement_pct, 1.15);
-    EXPECT_LE(s.turn_pct, 1.7);
-    EXPECT_LE(s.final_pct, 3.3);
-    EXPECT_LE(s.worst_pct, 4.8);
+TEST(ExperimentStudy, MadgwickThroughTheSameDefaultsAtItsMeasuredLevel) {
+    // The recursive default (no magnetometer, foot, free) on the board experiments, magnetometer
+    // alone calibrated: seeds 1-4 measured 0.54 / 1.06 / 1.73 %, worst experiment 3.05 %
+    // (line-28) -- why the board's default is tilt (README, "Choosing the default estimator").
+    const Summary s = study(StudyOptions{}, "madgwick");
+    EXPECT_LE(s.displacement_pct, 0.6);
+    EXPECT_LE(s.turn_pct, 1.15);
+    EXPECT_LE(s.final_pct, 1.9);
+    EXPECT_LE(s.worst_experiment_mean_pct, 3.2);
 }
 
 TEST(ExperimentStudy, EveryEstimatorRunsThroughBothPipelinesWithFiniteOutput) {

@@ -2,12 +2,14 @@
 #include "common/nav/gravity.hpp"
 #include "common/nav/gyro_bias_prior.hpp"
 #include "common/nav/navigator.hpp"
+#include "common/nav/pipelines.hpp"
 #include "common/nav/zero_velocity_detector.hpp"
 #include "common/sim/experiments.hpp"
 #include "common/sim/simulated_imu.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -176,6 +178,52 @@ TEST(Navigator, CalibratedGyroWeighsTheStartingRestAgainstItsPrior) {
     EXPECT_LT(b.norm(), 0.75 * m.norm());  // pulled towards the prior, not replaced by the rest
     // Fewer than ten samples say too little about their own spread: the prior stands.
     EXPECT_EQ(bias_after_rest(0.0005, 9), Eigen::Vector3d::Zero());
+}
+
+// A level board whose accelerometer reads `acc` at rest, for 2 s at 20 Hz.
+Navigator rest_with_level_start(const Eigen::Vector3d& acc, double max_tilt_rad) {
+    NavigatorParams p;
+    p.level_start_max_tilt_rad = max_tilt_rad;
+    Navigator nav(make_estimator("madgwick"), p);
+    ImuSample s;
+    s.acc_mps2 = acc;
+    s.mag_uT = Eigen::Vector3d(0, 20, -30);
+    for (int i = 0; i < 40; ++i) {
+        s.t_s = i * 0.05;
+        nav.update(s, 0.05);
+    }
+    return nav;
+}
+
+double tilt_rad(const Navigator& nav) {
+    return std::acos(std::clamp((nav.state().q_body_to_enu * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+}
+
+TEST(Navigator, LevelStartTakesTheStartingRestsHorizontalSpecificForceAsOffset) {
+    // 0.3 and -0.2 m/s^2 on x and y (the MPU-9250's offset tolerance is 0.6): 2.1 deg of false
+    // tilt when read as tilt.
+    const Eigen::Vector3d acc(0.3, -0.2, 9.7);
+    const Navigator level = rest_with_level_start(acc, 0.1);
+    EXPECT_LT((level.acc_offset_mps2() - Eigen::Vector3d(0.3, -0.2, 0.0)).norm(), 1e-12);
+    EXPECT_LT(tilt_rad(level), 3e-3) << "the board stands level (within the estimator's settling)";
+    const Navigator off = rest_with_level_start(acc, 0.0);
+    EXPECT_EQ(off.acc_offset_mps2(), Eigen::Vector3d::Zero());
+    EXPECT_NEAR(tilt_rad(off), std::atan2(std::hypot(0.3, 0.2), 9.7), 2e-3) << "without it the offset is tilt";
+    // More tilt than the limit (8.8 deg against 5.7): a slope, not an offset.
+    const Navigator slope = rest_with_level_start(Eigen::Vector3d(1.5, 0.0, 9.7), 0.1);
+    EXPECT_EQ(slope.acc_offset_mps2(), Eigen::Vector3d::Zero());
+    EXPECT_GT(tilt_rad(slope), 0.14);
+}
+
+TEST(Navigator, OnlyTheBoardProfileAssumesALevelStart) {
+    EXPECT_GT(strapdown_params(Vehicle::board, 20.0).level_start_max_tilt_rad, 0.0);
+    EXPECT_EQ(strapdown_params(Vehicle::foot, 20.0).level_start_max_tilt_rad, 0.0);
+    EXPECT_EQ(strapdown_params(Vehicle::free, 20.0).level_start_max_tilt_rad, 0.0);
+    // ... and only a board with its magnetometer defaults to a single-sample estimator.
+    EXPECT_EQ(default_estimator_for(Vehicle::board, true), "tilt");
+    EXPECT_EQ(default_estimator_for(Vehicle::board, false), "madgwick");
+    EXPECT_EQ(default_estimator_for(Vehicle::foot, true), "madgwick");
+    EXPECT_EQ(default_estimator_for(Vehicle::free, true), "madgwick");
 }
 
 }  // namespace

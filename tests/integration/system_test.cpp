@@ -754,11 +754,12 @@ TEST_F(SystemTest, StoreAndForwardFillsA60SecondOutageWithEveryFixOnce) {
     const json fixes = get_json(gw.http, "/api/tracks/" + std::to_string(tracks[0].at("id").get<int>()) + "/fixes?limit=100000");
     ASSERT_GT(fixes.size(), 70u) << "at 1 fix/s, over a minute of outage and more";
     // No holes and no duplicates: every second of the node's time exactly once, in order. The
-    // node stamps samples with its clock, so a fix time may sit a 10 ms tick off the grid; a
-    // lost fix would leave a 2 s step, a duplicate a step of 0.
+    // node stamps samples with its clock, so on a loaded machine a fix time may sit a few ticks
+    // off the grid (a read 130 ms late has been seen in CI); a lost fix would leave a step of
+    // about 2 s, a duplicate a step of 0.
     for (std::size_t i = 1; i < fixes.size(); ++i) {
         const auto step = fixes[i].at("seq").get<std::int64_t>() - fixes[i - 1].at("seq").get<std::int64_t>();
-        ASSERT_TRUE(step >= 95 && step <= 105) << "fix " << i << " of " << fixes.size() << ": step " << step;
+        ASSERT_TRUE(step >= 50 && step <= 150) << "fix " << i << " of " << fixes.size() << ": step " << step;
     }
     const Database dbf(tmp("gw.db"));
     const auto rows = dbf.query("SELECT count(*), count(DISTINCT seq) FROM fixes");

@@ -123,12 +123,23 @@ TEST_F(NodeConfigTest, BadValuesNameTheirKey) {
 }
 
 TEST_F(NodeConfigTest, DefaultsToTheBestNavigationEstimatorAndTheStrapdownPipeline) {
-    const NodeConfig c;
-    EXPECT_EQ(c.algorithm, "madgwick");
+    NodeConfig c;
+    EXPECT_TRUE(c.algorithm.empty()) << "unset: the vehicle's default";
+    EXPECT_EQ(effective_algorithm(c), "tilt");  // a board with its magnetometer
     EXPECT_EQ(c.nav, "strapdown");
     EXPECT_EQ(c.vehicle, "board");
     EXPECT_TRUE(c.use_mag);
     EXPECT_NO_THROW(validate(c));
+    c.use_mag = false;
+    EXPECT_EQ(effective_algorithm(c), "madgwick");
+    EXPECT_NO_THROW(validate(c));
+    c.use_mag = true;
+    c.vehicle = "foot";
+    EXPECT_EQ(effective_algorithm(c), "madgwick");
+    c.vehicle = "free";
+    EXPECT_EQ(effective_algorithm(c), "madgwick");
+    c.algorithm = "ekf";  // named: kept
+    EXPECT_EQ(effective_algorithm(c), "ekf");
 }
 
 TEST_F(NodeConfigTest, ReadsTheWireV1Keys) {
