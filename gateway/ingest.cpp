@@ -18,14 +18,17 @@ IngestResult Ingest::on_frame(std::span<const std::uint8_t> frame, std::int64_t 
     stats_.frames_received.fetch_add(1, std::memory_order_relaxed);
     stats_.payload_bytes.fetch_add(frame.size(), std::memory_order_relaxed);
 
-    const v1::Verdict v = v1::verify_frame(frame, v1::Direction::uplink, keys_);
+    v1::Verdict v = v1::verify_frame(frame, v1::Direction::uplink, keys_);
     r.node_id = v.node_id;
     r.type = v.type;
-    if (!v.accepted) {
+    const auto refuse = [&](v1::RejectReason reason, std::string why) {
         stats_.frames_rejected.fetch_add(1, std::memory_order_relaxed);
-        stats_.rejected(v.reason).fetch_add(1, std::memory_order_relaxed);
-        r.reason = v.reason;
-        r.rejected = std::string(v1::reason_name(v.reason));
+        stats_.rejected(reason).fetch_add(1, std::memory_order_relaxed);
+        r.reason = reason;
+        r.rejected = std::move(why);
+    };
+    if (!v.accepted) {
+        refuse(v.reason, std::string(v1::reason_name(v.reason)));
         if (v.wire_error) r.rejected += ": " + v.wire_error.message();
         if (v.reason == v1::RejectReason::replay) {
             r.rejected += " (counter " + std::to_string(v.counter) + ")";
@@ -40,31 +43,23 @@ IngestResult Ingest::on_frame(std::span<const std::uint8_t> frame, std::int64_t 
         return r;
     }
 
-    v1::Verdict placed;
-    const v1::Verdict* use = &v;
-    if (const auto* batch = std::get_if<v1::PositionBatch>(&v.payload); batch && batch->key_time_wrapped) {
+    if (auto* batch = std::get_if<v1::PositionBatch>(&v.payload); batch && batch->key_time_wrapped) {
         // The key time came as its low 16 bits: place it next to the newest fix of the track
         // stored here. With none (a database that lost the track) the frame is refused as
         // malformed and not counted as received, so the node's next receipt shows it missing and
         // the fixes come again in the long form.
-        placed = v;
-        auto& b = std::get<v1::PositionBatch>(placed.payload);
-        const auto reference = store_.newest_fix_seq(v.node_id, b.track_id);
+        const auto reference = store_.newest_fix_seq(v.node_id, batch->track_id);
         if (!reference || *reference < 0 || *reference > 0xFFFFFFFF ||
-            !v1::resolve_wrapped_time(b, static_cast<std::uint32_t>(*reference))) {
+            !v1::resolve_wrapped_time(*batch, static_cast<std::uint32_t>(*reference))) {
             keys_[v.node_id].last_counter = v.previous_counter;
-            stats_.frames_rejected.fetch_add(1, std::memory_order_relaxed);
-            stats_.rejected(v1::RejectReason::malformed).fetch_add(1, std::memory_order_relaxed);
-            r.reason = v1::RejectReason::malformed;
-            r.rejected = "malformed: a wrapped key time and no stored fix of node track " + std::to_string(b.track_id) +
-                         " to place it by";
+            refuse(v1::RejectReason::malformed, "malformed: a wrapped key time and no stored fix of node track " +
+                                                    std::to_string(batch->track_id) + " to place it by");
             return r;
         }
-        use = &placed;
     }
 
     try {
-        act(*use, now_ms, r);
+        act(v, now_ms, r);
     } catch (...) {
         // Not stored: undo the verifier's advance, so that the retransmission is not a "replay".
         keys_[v.node_id].last_counter = v.previous_counter;

@@ -15,6 +15,12 @@ constexpr double kStatusDutyShare = 0.25;
 // live track nothing. With the statuses' share this leaves the live track at least half.
 constexpr double kBacklogDutyShare = 0.25;
 
+/// Raises the newest time recorded for `track` to `t_10ms` (records it if there is none).
+void raise_newest(std::map<std::uint16_t, std::uint32_t>& newest, std::uint16_t track, std::uint32_t t_10ms) {
+    std::uint32_t& n = newest.try_emplace(track, t_10ms).first->second;
+    n = std::max(n, t_10ms);
+}
+
 RegionRules share_of(RadioRegion region, double share) {
     RegionRules r = region_rules(region);
     if (r.duty_fraction < 1.0) r.duty_fraction *= share;
@@ -26,6 +32,7 @@ RegionRules share_of(RadioRegion region, double share) {
 UplinkScheduler::UplinkScheduler(UplinkSchedulerConfig config)
     : config_(config), budget_(config.region), status_budget_(share_of(config.region, kStatusDutyShare)),
       backlog_budget_(share_of(config.region, kBacklogDutyShare)), next_counter_(config.first_counter) {
+    typical_status_airtime_s_ = frame_airtime(encode_status(StatusReport{}).size());
     if (config_.queue_limit == 0) throw std::invalid_argument("uplink scheduler: queue limit must be at least 1 fix");
     if (!(config_.fix_interval_s > 0.0)) throw std::invalid_argument("uplink scheduler: fix interval must be above 0");
     if (!(config_.status_interval_s > 0.0)) throw std::invalid_argument("uplink scheduler: status interval must be above 0");
@@ -125,8 +132,7 @@ std::vector<std::uint64_t> UplinkScheduler::on_receipt(const Receipt& r) {
         if (r.shows(*newest, it->first)) {
             for (std::uint64_t id : it->second) {
                 const HeldFix& h = fixes_.at(id).held;
-                std::uint32_t& newest_time = confirmed_time_.try_emplace(h.track_id, h.fix.t_10ms).first->second;
-                newest_time = std::max(newest_time, h.fix.t_10ms);
+                raise_newest(confirmed_time_, h.track_id, h.fix.t_10ms);
                 fixes_.erase(id);
                 confirmed.push_back(id);
             }
@@ -212,8 +218,7 @@ std::size_t UplinkScheduler::batch_size(const Candidate& c, double now_s) const 
     const double duty = budget_.rules().duty_fraction;
     double status_share = 0.0;
     if (duty < 1.0) {
-        const double status_airtime = frame_airtime(encode_status(StatusReport{}).size());
-        status_share = std::min(kStatusDutyShare, status_airtime / (config_.status_interval_s * duty));
+        status_share = std::min(kStatusDutyShare, typical_status_airtime_s_ / (config_.status_interval_s * duty));
     }
     const double backlog_share = duty < 1.0 && !backlog_.empty() ? kBacklogDutyShare : 0.0;
     const double interval_s = config_.fix_interval_s * (1.0 - status_share - backlog_share);
@@ -276,13 +281,16 @@ std::optional<ScheduledFrame> UplinkScheduler::poll(double now_s, const StatusRe
     // 2. Status: every status interval, as a probe while the link is down, and at once when many
     // frames wait for a receipt; but in at most kStatusDutyShare of the duty budget (a status
     // that does not fit its share waits, and position batches go meanwhile).
-    StatusReport s = status;
-    s.queue_depth = static_cast<std::uint32_t>(std::min<std::size_t>(queue_depth(), std::numeric_limits<std::uint32_t>::max()));
-    std::vector<std::uint8_t> status_payload = encode_status(s);
     const bool periodic = now_s - last_status_s_ >= config_.status_interval_s;
     const bool for_receipt = up && batch_since_status_ && in_flight_.size() >= config_.unconfirmed_frames_for_status;
-    const double status_airtime = frame_airtime(status_payload.size());
-    if ((periodic || for_receipt) && status_budget_.can_send(now_s, status_airtime)) {
+    std::vector<std::uint8_t> status_payload;
+    if (periodic || for_receipt) {
+        // Encoded only when one is due: poll runs on every tick of the node.
+        StatusReport s = status;
+        s.queue_depth = static_cast<std::uint32_t>(std::min<std::size_t>(queue_depth(), std::numeric_limits<std::uint32_t>::max()));
+        status_payload = encode_status(s);
+    }
+    if ((periodic || for_receipt) && status_budget_.can_send(now_s, frame_airtime(status_payload.size()))) {
         auto f = book(now_s, FrameType::status, std::move(status_payload));
         if (!f) return std::nullopt;
         status_budget_.record(now_s, f->airtime_s);
@@ -334,8 +342,7 @@ std::optional<ScheduledFrame> UplinkScheduler::poll(double now_s, const StatusRe
     if (!f) return std::nullopt;
     if (form.short_counter) ++stats_.short_counter_frames;
     if (form.wrapped_time) ++stats_.wrapped_time_frames;
-    std::uint32_t& newest_sent = sent_time_.try_emplace(b.track_id, b.fixes.back().t_10ms).first->second;
-    newest_sent = std::max(newest_sent, b.fixes.back().t_10ms);
+    raise_newest(sent_time_, b.track_id, b.fixes.back().t_10ms);
     if (use_backlog) backlog_budget_.record(now_s, f->airtime_s);
     std::vector<std::uint64_t> ids(c.ids.begin(), c.ids.begin() + static_cast<std::ptrdiff_t>(n));
     for (std::uint64_t id : ids) {

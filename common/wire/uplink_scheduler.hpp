@@ -142,6 +142,7 @@ private:
     void to_backlog(std::uint64_t id);
 
     UplinkSchedulerConfig config_;
+    double typical_status_airtime_s_ = 0.0;  ///< a status's air time, for the planner's share of them
     DutyCycleBudget budget_;
     DutyCycleBudget status_budget_;   ///< the share of the budget statuses may take
     DutyCycleBudget backlog_budget_;  ///< the share of the budget backlog batches may take

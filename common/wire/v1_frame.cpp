@@ -38,8 +38,7 @@ std::array<std::uint8_t, kMicSize> compute_mic(const AesKey& key, Direction dir,
 }
 
 std::size_t envelope_size(std::uint16_t node_id, bool short_counter) noexcept {
-    const std::size_t id_bytes = node_id < 0x80 ? 1 : node_id < 0x4000 ? 2 : 3;
-    return 1 + id_bytes + (short_counter ? 1 : 2) + kMicSize;
+    return 1 + varint_size(node_id) + (short_counter ? 1 : 2) + kMicSize;
 }
 
 std::vector<std::uint8_t> seal_frame(FrameType type, std::uint16_t node_id, std::uint32_t counter,

@@ -1,34 +1,15 @@
 #pragma once
 // A temporary directory and node key files for the node tests.
 #include "common/wire/key_file.hpp"
+#include "tests/support/temp_dir.hpp"
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 
 namespace reckon::node::testing {
 
-/// A fresh directory under the system temp dir, removed with everything in it.
-class TempDir {
-public:
-    explicit TempDir(const std::string& prefix) {
-        std::random_device rd;
-        path_ = std::filesystem::temp_directory_path() / (prefix + "-" + std::to_string(rd()) + std::to_string(rd()));
-        std::filesystem::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    const std::filesystem::path& path() const { return path_; }
-    std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
-private:
-    std::filesystem::path path_;
-};
+using reckon::testing::TempDir;
 
 inline wire::AesKey test_key(std::uint8_t seed = 1) {
     wire::AesKey k{};
