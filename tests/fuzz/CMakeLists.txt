@@ -25,3 +25,40 @@ target_compile_features(wire_decoder_fuzz PRIVATE cxx_std_20)
 reckon_set_warnings(wire_decoder_fuzz)
 add_test(NAME fuzz.wire_decoder COMMAND ${RECKON_FUZZ_COMMAND})
 set_tests_properties(fuzz.wire_decoder PROPERTIES TIMEOUT 120 LABELS fuzz)
+
+# Every fuzz target, so that CI builds them all with one --target.
+add_custom_target(reckon_fuzz_targets)
+add_dependencies(reckon_fuzz_targets wire_decoder_fuzz)
+
+# reckon_add_fuzz_target(NAME n SOURCES a.cpp... LIBS lib... RUNS n): a target whose seeds are the
+# files of corpus/<NAME>/ and whose code under test comes from LIBS. With clang it is a libFuzzer
+# binary (ASan, UBSan; the libraries are instrumented for coverage when the build directory is
+# configured with RECKON_FUZZ_INSTRUMENT, as deploy/test.sh does); otherwise it runs under
+# fuzz_corpus_main.cpp's deterministic mutations. Test fuzz.<NAME>, label fuzz.
+function(reckon_add_fuzz_target)
+  cmake_parse_arguments(F "" "NAME;RUNS" "SOURCES;LIBS" ${ARGN})
+  if(NOT F_RUNS)
+    set(F_RUNS 20000)
+  endif()
+  file(GLOB seeds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${F_NAME}/*)
+  if(NOT seeds)
+    message(FATAL_ERROR "fuzz target ${F_NAME} has no seeds in tests/fuzz/corpus/${F_NAME}/")
+  endif()
+  if(RECKON_LIBFUZZER AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_executable(${F_NAME} ${F_SOURCES})
+    target_compile_options(${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+    target_link_options(${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
+    # -seed_inputs reads the seeds without writing new inputs into the source tree.
+    list(JOIN seeds "," seed_list)
+    set(command ${F_NAME} -runs=${F_RUNS} -seed=1 -seed_inputs=${seed_list})
+  else()
+    add_executable(${F_NAME} ${F_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus_main.cpp)
+    set(command ${F_NAME} ${F_RUNS} ${seeds})
+  endif()
+  target_include_directories(${F_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${F_NAME} PRIVATE ${F_LIBS})
+  reckon_set_warnings(${F_NAME})
+  add_dependencies(reckon_fuzz_targets ${F_NAME})
+  add_test(NAME fuzz.${F_NAME} COMMAND ${command})
+  set_tests_properties(fuzz.${F_NAME} PROPERTIES TIMEOUT 180 LABELS fuzz)
+endfunction()
