@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libboost-dev libboost-system-dev nlohmann-json3-dev libsqlite3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libgpiod-dev libssl-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libgpiod-dev libssl-dev libcli11-dev zlib1g-dev
   chromium curl sqlite3
   clang libclang-rt-14-dev
 )

@@ -2,12 +2,20 @@ add_library(reckon_gateway_store STATIC store/store.cpp)
 target_link_libraries(reckon_gateway_store PUBLIC reckon_common PRIVATE SQLite::SQLite3)
 reckon_set_warnings(reckon_gateway_store)
 
+# Whole-file reads (gzip or plain, bounded): the commands read recordings with it, and the test
+# suites read their data (tests/data, stored compressed) with it too.
+find_package(ZLIB REQUIRED)
+add_library(reckon_text_file STATIC analysis/text_file.cpp)
+target_include_directories(reckon_text_file PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(reckon_text_file PRIVATE ZLIB::ZLIB)
+target_compile_features(reckon_text_file PUBLIC cxx_std_20)
+reckon_set_warnings(reckon_text_file)
+
 # The gateway's logic is a library so that the tests exercise the same code as the binary.
 add_library(reckon_gateway_lib STATIC
   analysis/error_table.cpp
   analysis/partial_file.cpp
   analysis/quaternion_csv.cpp
-  analysis/text_file.cpp
   analysis/track_csv.cpp
   analysis/track_plot.cpp
   analysis/truth_shape.cpp
@@ -33,7 +41,7 @@ add_library(reckon_gateway_lib STATIC
   key_directory.cpp
   receipt_window.cpp
 )
-target_link_libraries(reckon_gateway_lib PUBLIC reckon_common reckon_hw reckon_gateway_store Boost::system Boost::headers
+target_link_libraries(reckon_gateway_lib PUBLIC reckon_common reckon_hw reckon_gateway_store reckon_text_file Boost::system Boost::headers
   nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 reckon_set_warnings(reckon_gateway_lib)
 
