@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libboost-dev libboost-system-dev nlohmann-json3-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libgpiod-dev libssl-dev libcli11-dev zlib1g-dev
-  chromium curl sqlite3
+  chromium curl sqlite3 systemd
   clang libclang-rt-14-dev
 )
 # Node.js and npm drive the browser test; keep an installed Node (it may be newer than Debian's).

@@ -25,10 +25,9 @@ add_executable(reckon_common_tests
   common/reference_harness.cpp
   common/simulator_test.cpp
 )
-target_link_libraries(reckon_common_tests PRIVATE reckon_common GTest::gtest_main)
-# The shared reference vectors and real recordings sit beside the checkout (../shared).
-set(RECKON_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The project's shared/ folder")
-target_compile_definitions(reckon_common_tests PRIVATE RECKON_SHARED_DIR="${RECKON_SHARED_DIR}")
+target_link_libraries(reckon_common_tests PRIVATE reckon_common reckon_text_file GTest::gtest_main)
+# The reference vectors and real recordings (tests/data, README there), read by tests/support/test_data.hpp.
+target_compile_definitions(reckon_common_tests PRIVATE RECKON_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 reckon_set_warnings(reckon_common_tests)
 gtest_discover_tests(reckon_common_tests DISCOVERY_TIMEOUT 60)
 
@@ -81,7 +80,6 @@ include(hw/mpu9250_tests.cmake)
 include(hw/sx127x_tests.cmake)
 add_executable(reckon_hw_tests hw/hal_test.cpp hw/lora_link_test.cpp ${RECKON_HW_TEST_SOURCES})
 target_link_libraries(reckon_hw_tests PRIVATE reckon_hw GTest::gtest_main)
-target_compile_definitions(reckon_hw_tests PRIVATE RECKON_SHARED_DIR="${RECKON_SHARED_DIR}")
 reckon_set_warnings(reckon_hw_tests)
 gtest_discover_tests(reckon_hw_tests DISCOVERY_TIMEOUT 60)
 
@@ -105,3 +103,9 @@ if(NODE_EXECUTABLE)
     TIMEOUT 180 LABELS browser)
 endif()
 add_subdirectory(bench)
+
+# The shipped systemd units: valid, with a descriptor limit and hardened (tests/deploy/).
+add_test(NAME deploy.systemd_units
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/systemd_units_test.sh ${PROJECT_SOURCE_DIR}/deploy/pi
+                 $<TARGET_FILE:reckon-gateway> $<TARGET_FILE:reckon-node>)
+set_tests_properties(deploy.systemd_units PROPERTIES TIMEOUT 60 LABELS deploy)

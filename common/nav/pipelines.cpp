@@ -38,7 +38,7 @@ NavigatorParams strapdown_params(Vehicle v, double sample_rate_hz) {
             // speed: a short window, no speed or push plausibility (a foot does stop that fast),
             // and a short aiding delay so that stances aid the attitude at all. The threshold
             // (|w| below about 0.45 rad/s with a steady specific force) was tuned on the two real
-            // walks of ../shared/data/real (PyShoe VICON trial, x-io short loop, 200 and 400 Hz).
+            // walks of tests/data/real (PyShoe VICON trial, x-io short loop, 200 and 400 Hz).
             // A foot at stance still rolls slightly, so stances do not teach the gyro bias: that
             // comes from the rest the walk starts in.
             p.zero_velocity.window_s = 0.05;

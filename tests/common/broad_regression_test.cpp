@@ -7,12 +7,10 @@
 #include "common/eval/orientation_error.hpp"
 #include "common/fusion/estimator_registry.hpp"
 #include "common/fusion/fuse_run.hpp"
+#include "tests/support/test_data.hpp"
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -42,11 +40,7 @@ const ImuRecording& trial(const std::string& file) {
     static std::map<std::string, ImuRecording> cache;
     auto it = cache.find(file);
     if (it == cache.end()) {
-        const auto path = std::filesystem::path(RECKON_SHARED_DIR) / "data" / "real" / file;
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw std::runtime_error("cannot read " + path.string());
-        const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        it = cache.emplace(file, parse_imu_csv(without_nan_cells(text))).first;
+        it = cache.emplace(file, parse_imu_csv(without_nan_cells(testing::read_test_data("real/" + file)))).first;
     }
     return it->second;
 }
@@ -64,8 +58,8 @@ struct Pin {
 
 constexpr double kMargin_deg = 0.05;
 constexpr Pin kPins[] = {
-    {"broad_02_slow_rotation.csv", 1.230},
-    {"broad_31_stationary_magnet.csv", 1.645},
+    {"broad_02_slow_rotation.csv.gz", 1.230},
+    {"broad_31_stationary_magnet.csv.gz", 1.645},
 };
 
 TEST(BroadRegression, ReckonHoldsItsMeasuredAccuracy) {

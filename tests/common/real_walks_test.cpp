@@ -1,32 +1,24 @@
 #include "common/data/imu_csv.hpp"
 #include "common/fusion/estimator_registry.hpp"
 #include "common/nav/pipelines.hpp"
+#include "tests/support/test_data.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <stdexcept>
 #include <string>
 
 namespace reckon {
 namespace {
 
-// The foot-mounted walks of ../shared/data/real (see its README), navigated as
+// The foot-mounted walks of tests/data/real (see its README), navigated as
 // `navigate --vehicle foot --no-mag` does: the foot profile, the IMU-only estimator.
 constexpr const char* kFootAlgorithm = "madgwick";
 
-ImuRecording read_walk(const std::string& file) {
-    const auto path = std::filesystem::path(RECKON_SHARED_DIR) / "data" / "real" / file;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot read " + path.string());
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return parse_imu_csv(text);
-}
+ImuRecording read_walk(const std::string& file) { return parse_imu_csv(testing::read_test_data("real/" + file)); }
 
 std::vector<NavState> navigate_foot(const ImuRecording& rec) {
     auto pipeline = make_pipeline("strapdown", build_estimator(kFootAlgorithm, false), Vehicle::foot,
@@ -35,7 +27,7 @@ std::vector<NavState> navigate_foot(const ImuRecording& rec) {
 }
 
 TEST(RealWalks, PyShoeTrialWithinFifteenCentimetresArmse) {
-    const ImuRecording rec = read_walk("pyshoe_walk_a.csv");
+    const ImuRecording rec = read_walk("pyshoe_walk_a.csv.gz");
     ASSERT_EQ(rec.position_truth.size(), rec.samples.size());
     const std::vector<NavState> track = navigate_foot(rec);
     // The truth is in a z-down frame with yaw 0 at the start: mirror y, then fit the rotation
@@ -64,7 +56,7 @@ TEST(RealWalks, PyShoeTrialWithinFifteenCentimetresArmse) {
 }
 
 TEST(RealWalks, XioShortWalkClosesWithinHalfAPercent) {
-    const ImuRecording rec = read_walk("xio_gait_short_walk.csv");
+    const ImuRecording rec = read_walk("xio_gait_short_walk.csv.gz");
     const std::vector<NavState> track = navigate_foot(rec);
     double distance_m = 0.0;
     for (std::size_t i = 1; i < track.size(); ++i) distance_m += (track[i].pos_m - track[i - 1].pos_m).norm();

@@ -1,4 +1,4 @@
-// The recursive filters against the Python AHRS library's outputs (shared/reference/ahrs). Each
+// The recursive filters against the Python AHRS library's outputs (tests/data/ahrs). Each
 // case says how the reference maps into body->ENU and whether it is a trustworthy target (see
 // summary.md there and docs/estimators.md here for why each verdict is what it is).
 #include "reference_harness.hpp"

@@ -3,12 +3,11 @@
 #include "common/fusion/estimator_registry.hpp"
 #include "common/fusion/fuse_run.hpp"
 #include "common/math/frames.hpp"
+#include "tests/support/test_data.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -18,15 +17,6 @@
 namespace reckon::testing {
 namespace {
 
-const std::filesystem::path kRefDir = std::filesystem::path(RECKON_SHARED_DIR) / "reference" / "ahrs";
-
-std::string read_file(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot read " + p.string());
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 double deg(double rad) { return rad * 180.0 / std::numbers::pi; }
 
@@ -53,7 +43,7 @@ const char* frame_name(Frame f) noexcept {
 const ImuRecording& reference_inputs() {
     static const ImuRecording rec = [] {
         // The reference names its truth columns qw..qz; ours are qw_true..qz_true.
-        std::string text = read_file(kRefDir / "inputs_dev.csv");
+        std::string text = read_test_data("ahrs/inputs_dev.csv.gz");
         const std::string from = ",qw,qx,qy,qz", to = ",qw_true,qx_true,qy_true,qz_true";
         const auto at = text.find(from);
         if (at != std::string::npos && at < text.find('\n')) text.replace(at, from.size(), to);
@@ -75,7 +65,7 @@ std::vector<Eigen::Quaterniond> read_reference_output(const std::string& variant
     // Each case maps its output into every frame; parse each file once per test binary.
     static std::map<std::string, std::vector<Eigen::Quaterniond>> cache;
     if (const auto hit = cache.find(variant); hit != cache.end()) return hit->second;
-    const std::string text = read_file(kRefDir / "outputs" / ("dev_" + variant + ".csv"));
+    const std::string text = read_test_data("ahrs/outputs/dev_" + variant + ".csv.gz");
     std::vector<Eigen::Quaterniond> out;
     std::istringstream in(text);
     std::string line;

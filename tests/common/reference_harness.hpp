@@ -1,6 +1,6 @@
 #pragma once
 
-// Our estimators against the Python AHRS library's outputs in shared/reference/ahrs (see its
+// Our estimators against the Python AHRS library's outputs in tests/data/ahrs (see its
 // README: the library has convention slips, so each output is first mapped into body->ENU with
 // the frame that explains it). Consistent references: ours must agree within 0.5 deg RMS
 // (first 10 % of samples excluded). Defective references: ours must be at least as close to
