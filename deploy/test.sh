@@ -1,17 +1,50 @@
 #!/usr/bin/env bash
 # Installs everything, builds, and runs every test: the GoogleTest suites, the end-to-end
-# integration tests with the real binaries, and the dashboard in headless Chromium.
+# integration tests with the real binaries, the dashboard in headless Chromium, the shipped
+# systemd units, and then a clang build under AddressSanitizer + UndefinedBehaviorSanitizer that
+# runs the fuzz targets (libFuzzer) and the unit and integration suites (SANITIZED_SUITES below).
+# Prints how long each stage took at the end, pass or fail, so that a slow one is seen.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash deploy/install-deps.sh
-bash deploy/build.sh
 build_dir=${RECKON_BUILD_DIR:-build}
+san_dir=${RECKON_SANITIZE_BUILD_DIR:-build-sanitize}
+jobs=$(nproc)
+
+stage_names=()
+stage_seconds=()
+started=$SECONDS
+report() {
+  local rc=$?
+  printf '\ndeploy/test.sh: stage times\n'
+  for i in "${!stage_names[@]}"; do printf '  %-34s %5d s\n' "${stage_names[$i]}" "${stage_seconds[$i]}"; done
+  printf '  %-34s %5d s%s\n' "total" $((SECONDS - started)) "$([ $rc -ne 0 ] && echo "  (failed, exit $rc)")"
+}
+trap report EXIT
+stage() {
+  local name=$1 t0=$SECONDS
+  shift
+  echo "== $name"
+  "$@"
+  stage_names+=("$name")
+  stage_seconds+=($((SECONDS - t0)))
+}
+
+stage "install dependencies" bash deploy/install-deps.sh
+stage "build (gcc, warnings are errors)" bash deploy/build.sh
 # The browser test's only npm dependency, at the version the lock file pins.
-(cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
-ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 300
-# The wire decoder under libFuzzer (coverage, ASan, UBSan): clang builds just that target in a
-# build directory of its own, and a short fixed-seed run goes with every test run.
-fuzz_dir=${RECKON_FUZZ_BUILD_DIR:-build-fuzz}
-cmake -S . -B "$fuzz_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ >/dev/null
-cmake --build "$fuzz_dir" --target wire_decoder_fuzz -j"$(nproc)"
-ctest --test-dir "$fuzz_dir" -R fuzz.wire_decoder --output-on-failure
+stage "npm ci (browser test)" bash -c 'cd tests/browser && npm ci --no-audit --no-fund --loglevel=error'
+stage "ctest (every suite)" ctest --test-dir "$build_dir" --output-on-failure -j"$jobs" --timeout 300
+
+# clang with ASan + UBSan in every library (and libFuzzer's coverage, RECKON_FUZZ_INSTRUMENT): the
+# fuzz targets run a short fixed-seed session each, and the suites below run again with every
+# memory and undefined-behaviour error fatal.
+SANITIZED_SUITES=(reckon_wire_tests reckon_hw_tests reckon_gateway_tests reckon_node_tests reckon_integration_tests)
+stage "configure (clang, sanitizers)" cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_COMPILER=clang++ -DRECKON_SANITIZE=ON -DRECKON_FUZZ_INSTRUMENT=ON -DRECKON_WARNINGS_AS_ERRORS=ON \
+  ${RECKON_CMAKE_ARGS:-}
+stage "build (clang, sanitizers)" cmake --build "$san_dir" -j"$jobs" --target reckon_fuzz_targets "${SANITIZED_SUITES[@]}"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+stage "fuzz targets (libFuzzer)" ctest --test-dir "$san_dir" -L fuzz --output-on-failure -j"$jobs"
+# Only SANITIZED_SUITES were built here; ctest lists the others as *_NOT_BUILT.
+stage "suites under ASan + UBSan" ctest --test-dir "$san_dir" -LE 'fuzz|browser|deploy' -E '_NOT_BUILT$' \
+  --output-on-failure -j"$jobs" --timeout 600
