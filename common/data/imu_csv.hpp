@@ -25,7 +25,8 @@ private:
     std::string column_;
 };
 
-/// A recording in the columns of `reckon-gateway fuse` (see README): `t,gx,gy,gz,ax,ay,az,mx,my,mz`
+/// A recording in the columns of `reckon-gateway fuse` (see docs/orientation.md):
+/// `t,gx,gy,gz,ax,ay,az,mx,my,mz`
 /// (s, rad/s, m/s^2, uT), in any order, other columns ignored; optional truth
 /// `qw_true,qx_true,qy_true,qz_true` (sensor to ENU), `eval` (0/1) and `x_true,y_true,z_true`.
 struct ImuRecording {

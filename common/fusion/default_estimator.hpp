@@ -10,8 +10,8 @@ namespace reckon {
 /// recursive estimator with the lowest position error through our strapdown pipeline (which aids
 /// the estimator only at confirmed stops and learns the gyro bias itself): madgwick, over the
 /// eleven simulated experiments on four seeds and on the real foot-mounted walks without a
-/// magnetometer (README, "Choosing the default estimator"). For orientation alone, `reckon` is
-/// best on the real BROAD trials; `fuse` always names its algorithm.
+/// magnetometer (docs/orientation.md, "Choosing the default estimator"). For orientation alone,
+/// `reckon` is best on the real BROAD trials; `fuse` always names its algorithm.
 inline constexpr std::string_view kDefaultEstimator = "madgwick";
 
 }  // namespace reckon

@@ -27,12 +27,12 @@ std::string_view vehicle_name(Vehicle v);
 NavigatorParams strapdown_params(Vehicle v, double sample_rate_hz);
 
 /// The estimator the node and `navigate` use when none is named, by measured position error
-/// through the strapdown pipeline (README, "Choosing the default estimator"): on a board with
-/// its magnetometer, `tilt` (a board stops often, the pipeline carries the attitude by the gyro
-/// between stops and aids it only at rest, and at rest a single-sample attitude from gravity and
-/// the field is exact where a recursive filter is still settling); otherwise kDefaultEstimator
-/// (`madgwick`), which needs no magnetometer and smooths continuous motion (a foot between
-/// stances, a diver who never stops).
+/// through the strapdown pipeline (docs/orientation.md, "Choosing the default estimator"): on a
+/// board with its magnetometer, `tilt` (a board stops often, the pipeline carries the attitude by
+/// the gyro between stops and aids it only at rest, and at rest a single-sample attitude from
+/// gravity and the field is exact where a recursive filter is still settling); otherwise
+/// kDefaultEstimator (`madgwick`), which needs no magnetometer and smooths continuous motion (a
+/// foot between stances, a diver who never stops).
 std::string_view default_estimator_for(Vehicle v, bool use_magnetometer) noexcept;
 
 /// "thesis" or "strapdown" (the default); nullptr for another name. `gyro_bias_prior_sigma_rads`

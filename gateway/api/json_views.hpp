@@ -10,7 +10,7 @@
 
 namespace reckon::gateway {
 
-/// The JSON shapes of the REST API and the WebSocket feed (documented in README.md).
+/// The JSON shapes of the REST API and the WebSocket feed (documented in docs/usage.md).
 /// `status`: what the node last said over the air (nullptr: not heard since the gateway started).
 nlohmann::json to_json(const NodeRow& n, const std::optional<CommandBook::Entry>& command,
                        const NodeStatus* status = nullptr);

@@ -1,6 +1,6 @@
 // reckon-bench: nanoseconds per update of every registered estimator (MARG and IMU-only
 // variants), on a realistic noisy motion. A separate target, never a timed test: run it by hand
-// (build/tests/bench/reckon-bench) and compare with the README's table.
+// (build/tests/bench/reckon-bench) and compare with the table in docs/orientation.md ("Speed").
 #include "common/fusion/estimator_registry.hpp"
 #include "common/math/quaternion.hpp"
 

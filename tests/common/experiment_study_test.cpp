@@ -106,7 +106,8 @@ TEST(ExperimentStudy, SixPositionAccelerometerCalibrationImprovesOnTheMagnetomet
 TEST(ExperimentStudy, MadgwickThroughTheSameDefaultsAtItsMeasuredLevel) {
     // The recursive default (no magnetometer, foot, free) on the board experiments, magnetometer
     // alone calibrated: seeds 1-4 measured 0.54 / 1.06 / 1.73 %, worst experiment 3.05 %
-    // (line-28) -- why the board's default is tilt (README, "Choosing the default estimator").
+    // (line-28) -- why the board's default is tilt (docs/orientation.md, "Choosing the default
+    // estimator").
     const Summary s = study(StudyOptions{}, "madgwick");
     EXPECT_LE(s.displacement_pct, 0.6);
     EXPECT_LE(s.turn_pct, 1.15);
