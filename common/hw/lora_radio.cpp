@@ -51,7 +51,7 @@ LoraRadio::LoraRadio(const LoraRadioSetup& setup) {
     std::string where;
     if (setup.kind == LoraRadioSetup::Kind::emulated) {
         try {
-            air_ = std::make_unique<VirtualAir>(setup.air_port, setup.air_address);
+            air_ = std::make_unique<VirtualAir>(setup.air_port, setup.air_address, setup.air_limits);
             for (const auto& p : setup.air_peers) air_->add_peer(p.port, p.address);
         } catch (const std::exception& e) {
             throw std::runtime_error(std::string("virtual air: ") + e.what());

@@ -35,6 +35,7 @@ struct LoraRadioSetup {
         std::uint16_t port;
     };
     std::vector<Peer> air_peers;             ///< radios in range from the start (a node: its gateway)
+    VirtualAirLimits air_limits;             ///< bounds of the peers learned from the air
     LinkModel link;                          ///< how the emulated receiver hears the others
 };
 
@@ -53,6 +54,9 @@ public:
     Sx127x& driver() { return *driver_; }
     /// The emulated radio's virtual air (nullptr for a real radio).
     VirtualAir* air() { return air_.get(); }
+    const VirtualAir* air() const { return air_.get(); }
+    /// The emulated chip (nullptr for a real radio), for its counters.
+    const Sx1276Emulator* emulator() const { return emulator_.get(); }
     /// "SX1276 (version 0x12) on /dev/spidev0.0, 868.1 MHz SF7 125 kHz" or "emulated SX1276 on
     /// virtual air 127.0.0.1:1700, ...".
     std::string describe() const { return description_; }

@@ -3,4 +3,5 @@ list(APPEND RECKON_HW_TEST_SOURCES
   hw/sx127x_air_test.cpp
   hw/sx127x_driver_test.cpp
   hw/sx127x_linux_test.cpp
+  hw/virtual_air_bounds_test.cpp
 )

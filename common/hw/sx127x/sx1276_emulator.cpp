@@ -21,6 +21,12 @@ constexpr nanoseconds kAirPollSlice = std::chrono::milliseconds(10);
 
 nanoseconds seconds_to_ns(double s) { return nanoseconds(static_cast<std::int64_t>(std::llround(s * 1e9))); }
 
+/// `start` + `airtime_ns` without overflowing (the air time comes from a datagram).
+nanoseconds end_of(nanoseconds start, std::uint64_t airtime_ns) {
+    const auto room = static_cast<std::uint64_t>(nanoseconds::max().count() - std::max(start.count(), std::int64_t{0}));
+    return airtime_ns >= room ? nanoseconds::max() : start + nanoseconds(static_cast<std::int64_t>(airtime_ns));
+}
+
 }  // namespace
 
 Sx1276Emulator::Sx1276Emulator(Clock& clock, VirtualAir* air, LinkModel link)
@@ -226,27 +232,35 @@ void Sx1276Emulator::progress() {
         if (air_) air_->send(tx_frame_);
     }
     if (air_) {
-        while (auto f = air_->receive(nanoseconds(0))) handle(*f);
+        for (std::size_t i = 0; i < kMaxDatagramsPerStep; ++i) {
+            auto f = air_->receive(nanoseconds(0));
+            if (!f) break;
+            handle(*f);
+        }
     }
     if (cad_pending_ && now >= cad_end_) {
         cad_pending_ = false;
         regs_[RegOpMode] = static_cast<std::uint8_t>((regs_[RegOpMode] & ~OpModeModeMask) | ModeStdby);
         bool detected = false;
         for (const Carrier& c : carriers_) {
-            const nanoseconds end = c.heard_at + nanoseconds(c.frame.airtime_ns);
-            if (c.heard_at <= cad_end_ && end >= cad_start_ && matches(c.frame)) detected = true;
+            if (c.heard_at <= cad_end_ && c.ends_at >= cad_start_ && matches(c.frame)) detected = true;
         }
         raise_irq(static_cast<std::uint8_t>(IrqCadDone | (detected ? IrqCadDetected : 0)));
     }
     deliver_backlog();
     // Forget transmissions that are over.
-    std::erase_if(carriers_, [&](const Carrier& c) { return c.heard_at + nanoseconds(c.frame.airtime_ns) < now; });
+    std::erase_if(carriers_, [&](const Carrier& c) { return c.ends_at < now; });
     update_dio0();
 }
 
 void Sx1276Emulator::handle(const AirFrame& f) {
     if (f.kind == AirFrame::Kind::carrier) {
-        carriers_.push_back({f, clock_.now()});
+        if (carriers_.size() >= kMaxCarriers) {
+            carriers_.erase(carriers_.begin());  // the oldest heard
+            carriers_dropped_.fetch_add(1, std::memory_order_relaxed);
+        }
+        const nanoseconds now = clock_.now();
+        carriers_.push_back({f, now, end_of(now, f.airtime_ns)});
         return;
     }
     // The frame ends its transmission.
@@ -258,6 +272,10 @@ void Sx1276Emulator::handle(const AirFrame& f) {
     if (uniform() < link_.loss_probability) {
         ++frames_lost_;
         return;
+    }
+    if (rx_backlog_.size() >= kMaxRxBacklog) {
+        rx_backlog_.pop_front();
+        rx_backlog_dropped_.fetch_add(1, std::memory_order_relaxed);
     }
     rx_backlog_.push_back(f);
     deliver_backlog();

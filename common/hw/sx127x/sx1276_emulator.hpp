@@ -6,6 +6,7 @@
 #include "common/hw/sx127x/virtual_air.hpp"
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <deque>
 #include <cstdint>
@@ -43,7 +44,9 @@ enum class Sx1276Fault {
 /// RX continuous hears frames with matching frequency (within a quarter of the bandwidth), SF,
 /// bandwidth, sync word and header mode, and fills RegPktRssiValue/RegPktSnrValue from the link.
 /// Frames heard while RxDone is still set wait until the host clears it (the host is assumed to
-/// keep up with the air). CAD reports CadDetected when a matching transmission is on the air during the CAD.
+/// keep up with the air; at most kMaxRxBacklog wait, the oldest is dropped beyond). CAD reports
+/// CadDetected when a matching transmission is on the air during the CAD (at most kMaxCarriers
+/// transmissions are remembered, the oldest is forgotten beyond).
 ///
 /// No threads: time passes only through the injected Clock, inside the driver's calls (SPI
 /// transfers drain the air non-blockingly; waits on DIO0 sleep on the clock -- a ManualClock just
@@ -51,6 +54,17 @@ enum class Sx1276Fault {
 class Sx1276Emulator final : public SpiDevice {
 public:
     explicit Sx1276Emulator(Clock& clock, VirtualAir* air = nullptr, LinkModel link = {});
+
+    /// Transmissions in progress remembered for CAD. One per radio in range is the legitimate
+    /// most; beyond it a flood of carriers pushes out the oldest (counted: carriers_dropped).
+    static constexpr std::size_t kMaxCarriers = 64;
+    /// Frames heard while the host has not yet cleared RxDone. A real chip holds one; the
+    /// backlog only bridges datagrams that the socket hands over together. Beyond it the oldest
+    /// is dropped (counted: rx_backlog_dropped), as a real chip loses what it cannot hand over.
+    static constexpr std::size_t kMaxRxBacklog = 32;
+    /// Datagrams taken from the air per step of the chip, so that a flood cannot keep the
+    /// emulator draining the socket for ever instead of finishing its own TX and RX.
+    static constexpr std::size_t kMaxDatagramsPerStep = 256;
 
     std::error_code transfer(std::span<const std::uint8_t> tx, std::span<std::uint8_t> rx) override;
     std::string describe() const override { return "emulated SX1276"; }
@@ -76,6 +90,11 @@ public:
     std::uint64_t frames_transmitted() const { return frames_tx_; }
     std::uint64_t frames_received() const { return frames_rx_; }
     std::uint64_t frames_lost() const { return frames_lost_; }
+    /// Carriers forgotten before their end because kMaxCarriers were on the air.
+    std::uint64_t carriers_dropped() const { return carriers_dropped_.load(std::memory_order_relaxed); }
+    /// Frames heard and dropped because kMaxRxBacklog were already waiting for the host.
+    std::uint64_t rx_backlog_dropped() const { return rx_backlog_dropped_.load(std::memory_order_relaxed); }
+    std::size_t carriers_on_air() const { return carriers_.size(); }
 
 private:
     class Dio0Line final : public GpioLine {
@@ -104,6 +123,7 @@ private:
     struct Carrier {
         AirFrame frame;
         std::chrono::nanoseconds heard_at;
+        std::chrono::nanoseconds ends_at;  ///< heard_at + air time, saturated
     };
 
     void reset_registers();
@@ -155,6 +175,8 @@ private:
     std::uint64_t frames_tx_ = 0;
     std::uint64_t frames_rx_ = 0;
     std::uint64_t frames_lost_ = 0;
+    std::atomic<std::uint64_t> carriers_dropped_{0};
+    std::atomic<std::uint64_t> rx_backlog_dropped_{0};
 };
 
 }  // namespace reckon::hw

@@ -1,6 +1,8 @@
 #include "common/hw/sx127x/virtual_air.hpp"
 
 #include "common/hw/hw_error.hpp"
+#include "common/hw/sx127x/sx127x_registers.hpp"
+#include "common/wire/lora_airtime.hpp"
 
 #include <arpa/inet.h>
 #include <cerrno>
@@ -11,6 +13,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <system_error>
 
@@ -36,6 +39,12 @@ std::uint64_t get_u64(const std::uint8_t* p) {
     std::uint64_t v = 0;
     for (int i = 7; i >= 0; --i) v = (v << 8) | p[i];
     return v;
+}
+
+/// One of the SX127x bandwidth steps as the emulator sends it (rounded to whole Hz).
+bool is_sx127x_bandwidth(std::uint32_t hz) {
+    return std::any_of(std::begin(sx127x::kBandwidthsHz), std::end(sx127x::kBandwidthsHz),
+                       [&](double bw) { return static_cast<std::uint32_t>(std::llround(bw)) == hz; });
 }
 
 DeviceError os_error(const std::string& what, const std::string& where) {
@@ -82,11 +91,30 @@ std::optional<AirFrame> decode_air_frame(std::span<const std::uint8_t> d) {
     f.airtime_ns = get_u64(p + 12);
     const std::size_t n = p[20];
     if (d.size() != kHeaderBytes + n) return std::nullopt;
+    if (f.spreading_factor < 6 || f.spreading_factor > 12 || !is_sx127x_bandwidth(f.bandwidth_hz) ||
+        f.coding_rate_denominator < 5 || f.coding_rate_denominator > 8)
+        return std::nullopt;
     f.payload.assign(d.begin() + kHeaderBytes, d.end());
     return f;
 }
 
-VirtualAir::VirtualAir(std::uint16_t port, const std::string& bind_address) {
+std::chrono::nanoseconds longest_air_time() {
+    static const std::chrono::nanoseconds longest = [] {
+        LoraModulation mod;
+        mod.spreading_factor = 12;
+        mod.bandwidth_hz = sx127x::kBandwidthsHz[0];
+        mod.coding_rate_denominator = 8;
+        mod.preamble_symbols = 8;
+        mod.explicit_header = true;
+        mod.crc_on = true;
+        mod.low_data_rate_optimize = true;
+        return std::chrono::nanoseconds(std::llround(time_on_air_s(mod, 255) * 1e9));
+    }();
+    return longest;
+}
+
+VirtualAir::VirtualAir(std::uint16_t port, const std::string& bind_address, VirtualAirLimits limits, const Clock* clock)
+    : limits_(limits), clock_(clock ? *clock : steady_) {
     const std::string where = "virtual air " + bind_address + ":" + std::to_string(port);
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
@@ -119,22 +147,66 @@ void VirtualAir::add_peer(std::uint16_t port, const std::string& address) {
     if (inet_pton(AF_INET, address.c_str(), &a) != 1)
         throw std::invalid_argument("virtual air peer " + address + ": not an IPv4 address");
     const Peer p{a.s_addr, htons(port)};
-    if (std::find(peers_.begin(), peers_.end(), p) == peers_.end()) peers_.push_back(p);
+    if (is_added(p)) return;
+    added_.push_back(p);
+    // An added peer that had been learned is now permanent: one entry, never forgotten.
+    if (const auto it = learned_index_.find(key_of(p)); it != learned_index_.end()) {
+        learned_.erase(it->second);
+        learned_index_.erase(it);
+    }
+    update_peer_count();
+}
+
+bool VirtualAir::is_added(const Peer& p) const { return std::find(added_.begin(), added_.end(), p) != added_.end(); }
+
+void VirtualAir::update_peer_count() { peer_count_.store(added_.size() + learned_.size(), std::memory_order_relaxed); }
+
+void VirtualAir::learn(const Peer& p) {
+    if (is_added(p)) return;
+    const std::chrono::nanoseconds now = clock_.now();
+    if (const auto it = learned_index_.find(key_of(p)); it != learned_index_.end()) {
+        it->second->heard_at = now;
+        learned_.splice(learned_.begin(), learned_, it->second);  // most recently heard first
+        return;
+    }
+    forget_expired();
+    if (limits_.learned_peer_limit == 0) return;
+    while (learned_.size() >= limits_.learned_peer_limit) {
+        learned_index_.erase(key_of(learned_.back().peer));
+        learned_.pop_back();
+        peers_evicted_.fetch_add(1, std::memory_order_relaxed);
+    }
+    learned_.push_front({p, now});
+    learned_index_.emplace(key_of(p), learned_.begin());
+    update_peer_count();
+}
+
+void VirtualAir::forget_expired() {
+    const std::chrono::nanoseconds now = clock_.now();
+    while (!learned_.empty() && now - learned_.back().heard_at > limits_.learned_peer_expiry) {
+        learned_index_.erase(key_of(learned_.back().peer));
+        learned_.pop_back();
+        peers_expired_.fetch_add(1, std::memory_order_relaxed);
+    }
+    update_peer_count();
 }
 
 void VirtualAir::send(const AirFrame& f) {
     const std::vector<std::uint8_t> bytes = encode_air_frame(f);
-    for (const Peer& p : peers_) {
+    forget_expired();
+    const auto send_to = [&](const Peer& p) {
         sockaddr_in to{};
         to.sin_family = AF_INET;
         to.sin_addr.s_addr = p.address_be;
         to.sin_port = p.port_be;
         const ssize_t n = ::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
         if (n == static_cast<ssize_t>(bytes.size()))
-            ++sent_;
+            sent_.fetch_add(1, std::memory_order_relaxed);
         else
-            ++send_errors_;
-    }
+            send_errors_.fetch_add(1, std::memory_order_relaxed);
+    };
+    for (const Peer& p : added_) send_to(p);
+    for (const LearnedPeer& p : learned_) send_to(p.peer);
 }
 
 std::optional<AirFrame> VirtualAir::receive(std::chrono::nanoseconds wait) {
@@ -147,13 +219,16 @@ std::optional<AirFrame> VirtualAir::receive(std::chrono::nanoseconds wait) {
         if (n >= 0) {
             auto f = decode_air_frame(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)));
             if (!f) {
-                ++malformed_;
+                malformed_.fetch_add(1, std::memory_order_relaxed);
                 continue;
             }
+            const auto longest = static_cast<std::uint64_t>(longest_air_time().count());
+            if (f->airtime_ns > longest) {
+                f->airtime_ns = longest;
+                airtime_clamped_.fetch_add(1, std::memory_order_relaxed);
+            }
             // Learn the sender, so that a gateway answers nodes it was never told about.
-            const Peer p{from.sin_addr.s_addr, from.sin_port};
-            if (from.sin_family == AF_INET && std::find(peers_.begin(), peers_.end(), p) == peers_.end())
-                peers_.push_back(p);
+            if (from.sin_family == AF_INET) learn(Peer{from.sin_addr.s_addr, from.sin_port});
             return f;
         }
         if (errno == EINTR) continue;
