@@ -8,8 +8,10 @@ namespace reckon::gateway {
 
 namespace v1 = wire::v1;
 
-Ingest::Ingest(Store& store, CommandBook& commands, IngestStats& stats, NodeStatusBook& status, v1::KeyTable keys)
-    : store_(store), commands_(commands), stats_(stats), status_(status), keys_(std::move(keys)) {
+Ingest::Ingest(Store& store, CommandBook& commands, IngestStats& stats, NodeStatusBook& status, v1::KeyTable keys,
+               v1::FirstContactLimiter::Params first_contact)
+    : store_(store), commands_(commands), stats_(stats), status_(status), keys_(std::move(keys)),
+      first_contact_(first_contact) {
     for (auto& [node_id, state] : keys_) state.last_counter = store_.last_uplink_counter(node_id);
 }
 
@@ -18,7 +20,7 @@ IngestResult Ingest::on_frame(std::span<const std::uint8_t> frame, std::int64_t 
     stats_.frames_received.fetch_add(1, std::memory_order_relaxed);
     stats_.payload_bytes.fetch_add(frame.size(), std::memory_order_relaxed);
 
-    v1::Verdict v = v1::verify_frame(frame, v1::Direction::uplink, keys_);
+    v1::Verdict v = v1::verify_frame(frame, v1::Direction::uplink, keys_, &first_contact_, now_ms);
     r.node_id = v.node_id;
     r.type = v.type;
     const auto refuse = [&](v1::RejectReason reason, std::string why) {
@@ -30,6 +32,10 @@ IngestResult Ingest::on_frame(std::span<const std::uint8_t> frame, std::int64_t 
     if (!v.accepted) {
         refuse(v.reason, std::string(v1::reason_name(v.reason)));
         if (v.wire_error) r.rejected += ": " + v.wire_error.message();
+        if (v.first_contact_throttled) {
+            stats_.first_contact_throttled.fetch_add(1, std::memory_order_relaxed);
+            r.rejected += " (first contact: counter search throttled)";
+        }
         if (v.reason == v1::RejectReason::replay) {
             r.rejected += " (counter " + std::to_string(v.counter) + ")";
             if (const auto it = memory_.find(v.node_id); it != memory_.end()) {

@@ -47,11 +47,14 @@ struct IngestResult {
 class Ingest {
 public:
     /// `keys`: the trusted node keys; their last accepted counters are read from `store` here.
+    /// `first_contact`: how often per node a first frame may be searched beyond the counter's
+    /// first round (wire::v1::FirstContactLimiter).
     Ingest(Store& store, CommandBook& commands, IngestStats& stats, NodeStatusBook& status,
-           wire::v1::KeyTable keys);
+           wire::v1::KeyTable keys, wire::v1::FirstContactLimiter::Params first_contact = {});
 
     /// Throws StoreError when the database cannot be written; the frame then counts as never
     /// received by the verifier (its counter is not taken), so a retransmission is accepted.
+    /// `now_ms` also paces the first-contact searches.
     IngestResult on_frame(std::span<const std::uint8_t> frame, std::int64_t now_ms, const RadioMeta& meta = {});
 
     const wire::v1::KeyTable& keys() const { return keys_; }
@@ -74,6 +77,7 @@ private:
     IngestStats& stats_;
     NodeStatusBook& status_;
     wire::v1::KeyTable keys_;
+    wire::v1::FirstContactLimiter first_contact_;
     std::map<std::uint16_t, NodeMemory> memory_;
 };
 

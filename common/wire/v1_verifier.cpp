@@ -61,6 +61,11 @@ std::string_view reason_name(RejectReason r) noexcept {
 }
 
 Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, KeyTable& table) {
+    return verify_frame(frame, expected, table, nullptr, 0);
+}
+
+Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, KeyTable& table,
+                     FirstContactLimiter* limiter, std::int64_t now_ms) {
     Verdict v;
     Envelope env;
     if (auto e = open_envelope(frame, env)) {
@@ -93,15 +98,24 @@ Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, Ke
         }
         // First contact (a new gateway database, or a node that has sent before): the node's
         // counter may be past 65535, so try each high half up to kFirstContactRounds rounds.
-        counter.reset();
-        for (std::uint32_t r = 0; r < kFirstContactRounds && !counter; ++r) {
-            const std::uint32_t c = (r << 16) | env.counter_low;
-            if (mic_matches(node, env, expected, c)) counter = c;
+        // The first round costs what any frame costs; the rest only as often as the limiter
+        // allows, so that forged first frames cannot spend the receiver's time at will.
+        std::uint32_t c = env.counter_low;
+        bool found = mic_matches(node, env, expected, c);
+        if (!found && limiter && !limiter->try_take(env.node_id, now_ms)) {
+            v.reason = RejectReason::mic;
+            v.first_contact_throttled = true;
+            return v;
         }
-        if (!counter) {
+        for (std::uint32_t r = 1; r < kFirstContactRounds && !found; ++r) {
+            c = (r << 16) | env.counter_low;
+            found = mic_matches(node, env, expected, c);
+        }
+        if (!found) {
             v.reason = RejectReason::mic;
             return v;
         }
+        counter = c;
     }
     if (!counter || !mic_matches(node, env, expected, *counter)) {
         // The same low bits one round back in the counter space: if the MIC holds there, the

@@ -3,6 +3,7 @@
 // the last accepted counter of each node), accept the frame or say why not. The counters are the
 // caller's state to persist; this code does no I/O and keeps nothing between calls.
 #include "common/wire/aes_cmac.hpp"
+#include "common/wire/first_contact_limiter.hpp"
 #include "common/wire/v1_frame.hpp"
 #include "common/wire/v1_messages.hpp"
 #include "common/wire/v1_position.hpp"
@@ -48,6 +49,9 @@ struct Verdict {
     /// own bookkeeping fails can put the table back (the frame then counts as never received).
     std::optional<std::uint32_t> previous_counter;
     Payload payload;                                ///< the decoded payload when accepted
+    /// A first contact whose search beyond the first round was refused by the limiter: the
+    /// frame is rejected as `mic` (unverified) without the search's kFirstContactRounds MICs.
+    bool first_contact_throttled = false;
 };
 
 /// How many 65536-frame rounds of the counter a first contact searches: a node that has sent up
@@ -63,5 +67,12 @@ inline constexpr std::uint32_t kFirstContactRounds = 256;
 /// last_counter in `table` to the frame's counter: the caller persists it before acting on the
 /// frame.
 Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, KeyTable& table);
+
+/// The same, with the first-contact search rate-limited per node: the first round (counter
+/// below 65536, every node's first 65536 frames) is always tried, as it costs one MIC like any
+/// frame; the other rounds only when `limiter` grants `now_ms` a search for the node, else the
+/// verdict is `mic` with first_contact_throttled set. `limiter` nullptr: unlimited.
+Verdict verify_frame(std::span<const std::uint8_t> frame, Direction expected, KeyTable& table,
+                     FirstContactLimiter* limiter, std::int64_t now_ms);
 
 }  // namespace reckon::wire::v1

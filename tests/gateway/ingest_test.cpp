@@ -357,6 +357,34 @@ TEST_F(IngestTest, AStatusFromANewNodeCreatesIt) {
     EXPECT_EQ(node->current_track_id, 0);
 }
 
+TEST_F(IngestTest, ForgedFirstContactsAreThrottledAndTheGenuineFirstFrameStillVerifies) {
+    // The default limiter: 4 searches at once for a node not yet heard, then 2 a second.
+    for (std::uint32_t i = 0; i < 10; ++i) {
+        auto forged = status_frame(70000 + i);
+        forged.back() ^= 0x01;
+        const IngestResult r = feed(forged, 1000);
+        EXPECT_EQ(r.reason, v1::RejectReason::mic);
+        EXPECT_EQ(r.rejected.find("throttled") != std::string::npos, i >= 4) << i << ": " << r.rejected;
+    }
+    EXPECT_EQ(stats.first_contact_throttled.load(), 6u);
+    EXPECT_EQ(stats.rejected(v1::RejectReason::mic), 10u);
+    // A node that has sent 70 000 frames before needs a search: throttled now, found half a
+    // second later when the bucket has refilled one.
+    EXPECT_TRUE(feed(status_frame(70100), 1000).rejected.find("throttled") != std::string::npos);
+    ASSERT_TRUE(feed(status_frame(70101), 1500).accepted);
+    EXPECT_EQ(store->last_uplink_counter(kNode), 70101u);
+    EXPECT_EQ(stats.first_contact_throttled.load(), 7u);
+}
+
+TEST_F(IngestTest, ANewNodesFirstFrameIsNeverThrottled) {
+    for (std::uint32_t i = 0; i < 10; ++i) {
+        auto forged = status_frame(i);
+        forged.back() ^= 0x01;
+        (void)feed(forged, 1000);
+    }
+    ASSERT_TRUE(feed(status_frame(11), 1000).accepted);  // in the first round: one MIC, no search
+}
+
 TEST(IngestWithoutKeys, EveryFrameIsUnknownNode) {
     testing::TempDir dir;
     Store store(dir.path() / "gw.db");

@@ -6,4 +6,5 @@ set(RECKON_WIRE_TEST_SOURCES
   wire/uplink_scheduler_test.cpp
   wire/v1_codec_test.cpp
   wire/v1_verifier_test.cpp
+  wire/first_contact_limiter_test.cpp
 )
