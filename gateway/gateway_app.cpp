@@ -21,19 +21,27 @@ std::int64_t now_ms() {
         .count();
 }
 
+// Frames ingested per task on the database thread before it looks at its other work again: a
+// flood on the air delays a REST request by at most one batch, not by the whole backlog.
+constexpr int kIngestBatch = 32;
+
 }  // namespace
 
-GatewayApp::GatewayApp(asio::io_context& net, const GatewayConfig& config, wire::v1::KeyTable keys)
+GatewayApp::GatewayApp(asio::io_context& net, const GatewayConfig& config, wire::v1::KeyTable keys, AirLimits limits)
     : net_(net),
       config_(config),
+      limits_(limits),
       db_work_(asio::make_work_guard(db_io_)),
       store_(config.db),
       commands_(store_),
-      ingest_(store_, commands_, stats_, status_, std::move(keys)),
+      rx_queue_(limits.rx_queue_limit),
+      ingest_(store_, commands_, stats_, status_, std::move(keys), limits.first_contact),
       router_(store_, commands_, stats_, status_,
               [this] {
                   const double up = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-                  return nlohmann::json{{"ws_clients", hub_.size()}, {"uptime_s", up}};
+                  nlohmann::json j{{"ws_clients", hub_.size()}, {"uptime_s", up}};
+                  j.update(air_stats());
+                  return j;
               }),
       http_ctx_{hub_,
                 [this](HttpRequest req, std::function<void(HttpResponse)> done) {
@@ -59,6 +67,8 @@ void GatewayApp::start() {
         setup.lora = config_.lora;
         setup.air_address = config_.air.host == "localhost" ? "127.0.0.1" : config_.air.host;
         setup.air_port = config_.air.port;
+        setup.air_limits = limits_.peers;
+        setup.link = limits_.emulated_link;
     }
     try {
         radio_ = std::make_unique<hw::LoraRadio>(setup);
@@ -86,60 +96,95 @@ std::string GatewayApp::air_description() const {
     return "sx127x:" + config_.spi;
 }
 
+nlohmann::json GatewayApp::air_stats() const {
+    nlohmann::json j{{"crc_errors", stats_.crc_errors.load(std::memory_order_relaxed)},
+                     {"rx_queue_dropped", rx_queue_.dropped()},
+                     {"rx_queue_depth", rx_queue_.size()},
+                     {"first_contact_throttled", stats_.first_contact_throttled.load(std::memory_order_relaxed)}};
+    if (radio_ && radio_->air()) {
+        const hw::VirtualAir& air = *radio_->air();
+        j["air_peers"] = air.peer_count();
+        j["air_peers_evicted"] = air.peers_evicted();
+        j["air_peers_expired"] = air.peers_expired();
+        j["air_non_frame_datagrams"] = air.malformed();
+        j["air_airtime_clamped"] = air.airtime_clamped();
+    }
+    if (radio_ && radio_->emulator()) {
+        j["radio_carriers_dropped"] = radio_->emulator()->carriers_dropped();
+        j["radio_rx_backlog_dropped"] = radio_->emulator()->rx_backlog_dropped();
+    }
+    return j;
+}
+
 void GatewayApp::on_air_frame(hw::LoraPacket packet) {
     if (packet.crc_error) {
-        // A corrupted packet is no frame of anyone's; the link has counted it.
+        // A corrupted packet is no frame of anyone's (noise, a collision): counted, not ingested.
+        stats_.crc_errors.fetch_add(1, std::memory_order_relaxed);
         return;
     }
-    asio::post(db_io_, [this, frame = std::move(packet.bytes), meta = RadioMeta{packet.rssi_dbm, packet.snr_db}] {
-        IngestResult r;
-        try {
-            r = ingest_.on_frame(frame, now_ms(), meta);
-        } catch (const StoreError& e) {
-            // The frame is lost, as on a busy radio; the database and earlier fixes are intact,
-            // and the node's counter was not advanced, so its re-sent fixes are accepted.
-            std::cerr << "reckon-gateway: could not store a frame: " << e.what() << "\n";
-            return;
-        } catch (const std::exception& e) {
-            // Not expected (the payload was verified and decoded); one frame must not end the
-            // database thread.
-            std::cerr << "reckon-gateway: could not handle a " << frame.size() << "-byte frame: " << e.what() << "\n";
-            return;
+    if (rx_queue_.push({std::move(packet.bytes), RadioMeta{packet.rssi_dbm, packet.snr_db}}))
+        asio::post(db_io_, [this] { drain_rx_queue(); });
+}
+
+void GatewayApp::drain_rx_queue() {
+    for (int i = 0; i < kIngestBatch; ++i) {
+        auto item = rx_queue_.pop();
+        if (!item) return;  // idle again: the next frame heard posts a new drain
+        ingest_one(std::move(*item));
+    }
+    asio::post(db_io_, [this] { drain_rx_queue(); });
+}
+
+void GatewayApp::ingest_one(ReceiveQueue::Item item) {
+    const std::vector<std::uint8_t>& frame = item.frame;
+    const RadioMeta& meta = item.meta;
+    IngestResult r;
+    try {
+        r = ingest_.on_frame(frame, now_ms(), meta);
+    } catch (const StoreError& e) {
+        // The frame is lost, as on a busy radio; the database and earlier fixes are intact,
+        // and the node's counter was not advanced, so its re-sent fixes are accepted.
+        std::cerr << "reckon-gateway: could not store a frame: " << e.what() << "\n";
+        return;
+    } catch (const std::exception& e) {
+        // Not expected (the payload was verified and decoded); one frame must not end the
+        // database thread.
+        std::cerr << "reckon-gateway: could not handle a " << frame.size() << "-byte frame: " << e.what() << "\n";
+        return;
+    }
+    if (r.reason) {
+        // Log the first rejects in full and then one in a thousand: a noisy neighbour on our
+        // frequency must not fill the disk.
+        const std::uint64_t total = stats_.frames_rejected.load();
+        if (rejects_logged_ < 10 || total % 1000 == 0) {
+            std::cerr << "reckon-gateway: rejected a " << frame.size() << "-byte frame";
+            if (r.node_id != 0) std::cerr << " of node " << r.node_id;
+            std::cerr << " (RSSI " << meta.rssi_dbm << " dBm, SNR " << meta.snr_db << " dB): " << r.rejected
+                      << (r.duplicate_frame ? ", a duplicate of a frame already accepted" : "") << " ("
+                      << stats_.rejected(*r.reason) << " " << wire::v1::reason_name(*r.reason) << ", " << total
+                      << " rejected so far)\n";
         }
-        if (r.reason) {
-            // Log the first rejects in full and then one in a thousand: a noisy neighbour on our
-            // frequency must not fill the disk.
-            const std::uint64_t total = stats_.frames_rejected.load();
-            if (rejects_logged_ < 10 || total % 1000 == 0) {
-                std::cerr << "reckon-gateway: rejected a " << frame.size() << "-byte frame";
-                if (r.node_id != 0) std::cerr << " of node " << r.node_id;
-                std::cerr << " (RSSI " << meta.rssi_dbm << " dBm, SNR " << meta.snr_db << " dB): " << r.rejected
-                          << (r.duplicate_frame ? ", a duplicate of a frame already accepted" : "") << " ("
-                          << stats_.rejected(*r.reason) << " " << wire::v1::reason_name(*r.reason) << ", " << total
-                          << " rejected so far)\n";
-            }
-            ++rejects_logged_;
-            return;
-        }
-        if (!r.downlink_error.empty()) {
-            std::cerr << "reckon-gateway: no answer to node " << r.node_id << ": " << r.downlink_error << "\n";
-        }
-        // The answer goes out at once: the node listens only in a short window after its uplink.
-        if (r.downlink && link_) {
-            link_->send(std::move(*r.downlink));
-            stats_.downlinks_sent.fetch_add(1, std::memory_order_relaxed);
-        }
-        if (r.stored.empty()) return;
-        std::vector<std::string> messages;
-        messages.reserve(r.stored.size());
-        for (const StoredFix& f : r.stored) {
-            nlohmann::json j = to_json(f);
-            j["type"] = "fix";
-            messages.push_back(j.dump());
-        }
-        asio::post(net_, [this, messages = std::move(messages)] {
-            for (const std::string& m : messages) hub_.broadcast(m);
-        });
+        ++rejects_logged_;
+        return;
+    }
+    if (!r.downlink_error.empty()) {
+        std::cerr << "reckon-gateway: no answer to node " << r.node_id << ": " << r.downlink_error << "\n";
+    }
+    // The answer goes out at once: the node listens only in a short window after its uplink.
+    if (r.downlink && link_) {
+        link_->send(std::move(*r.downlink));
+        stats_.downlinks_sent.fetch_add(1, std::memory_order_relaxed);
+    }
+    if (r.stored.empty()) return;
+    std::vector<std::string> messages;
+    messages.reserve(r.stored.size());
+    for (const StoredFix& f : r.stored) {
+        nlohmann::json j = to_json(f);
+        j["type"] = "fix";
+        messages.push_back(j.dump());
+    }
+    asio::post(net_, [this, messages = std::move(messages)] {
+        for (const std::string& m : messages) hub_.broadcast(m);
     });
 }
 

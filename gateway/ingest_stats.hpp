@@ -19,6 +19,11 @@ struct IngestStats {
     /// Replays whose bytes equal a frame of the node accepted shortly before: the same frame
     /// heard twice (a second receive path, a retry), as opposed to a recorded frame played back.
     std::atomic<std::uint64_t> duplicate_frames{0};
+    /// Packets the radio heard with a bad payload CRC: noise or a collision, no one's frame.
+    std::atomic<std::uint64_t> crc_errors{0};
+    /// First frames of keyed nodes not yet heard refused without the full counter search
+    /// (wire::v1::FirstContactLimiter); also counted as rejected `mic`.
+    std::atomic<std::uint64_t> first_contact_throttled{0};
     /// Indexed by wire::v1::RejectReason.
     std::array<std::atomic<std::uint64_t>, 4> rejected_by_reason{};
 

@@ -39,6 +39,7 @@ add_executable(reckon_gateway_tests
   gateway/command_book_test.cpp
   gateway/fuse_command_test.cpp
   gateway/keygen_command_test.cpp
+  gateway/gateway_air_test.cpp
   gateway/gateway_app_test.cpp
   gateway/gateway_config_test.cpp
   gateway/navigate_command_test.cpp
