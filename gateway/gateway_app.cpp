@@ -33,15 +33,31 @@ GatewayApp::GatewayApp(asio::io_context& net, const GatewayConfig& config, wire:
       router_(store_, commands_, stats_, status_,
               [this] {
                   const double up = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-                  return nlohmann::json{{"ws_clients", hub_.size()}, {"uptime_s", up}};
+                  const ConnectionStats& connections = *http_ctx_.connections;
+                  return nlohmann::json{{"ws_clients", hub_.size()},
+                                        {"uptime_s", up},
+                                        {"connections_open", connections.open.load() + hub_.size()},
+                                        {"connections_refused", connections.refused.load()},
+                                        {"accept_errors", connections.accept_errors.load()}};
               }),
       http_ctx_{hub_,
                 [this](HttpRequest req, std::function<void(HttpResponse)> done) {
                     asio::post(db_io_, [this, req = std::move(req), done = std::move(done)] {
-                        done(router_.handle(req, now_ms()));
+                        done(answer_api(req));
                     });
                 },
-                config.web, static_cast<std::size_t>(config.ws_queue_limit)} {}
+                config.web, static_cast<std::size_t>(config.ws_queue_limit), static_cast<std::size_t>(config.max_connections)} {}
+
+HttpResponse GatewayApp::answer_api(const HttpRequest& req) {
+    // Runs on the database thread: no request may end it, whatever the router did not foresee.
+    try {
+        return router_.handle(req, now_ms());
+    } catch (const std::exception& e) {
+        return api_error(req, boost::beast::http::status::internal_server_error, std::string("internal error: ") + e.what());
+    } catch (...) {
+        return api_error(req, boost::beast::http::status::internal_server_error, "internal error");
+    }
+}
 
 GatewayApp::~GatewayApp() { stop(); }
 

@@ -44,6 +44,7 @@ public:
 
 private:
     void on_air_frame(hw::LoraPacket packet);
+    HttpResponse answer_api(const HttpRequest& req);
 
     boost::asio::io_context& net_;
     GatewayConfig config_;

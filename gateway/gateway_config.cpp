@@ -15,7 +15,8 @@ GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConf
     const std::string where = "config file " + file.string();
     const nlohmann::json j = parse_json_config(text.str(), where);
     const JsonFields f(j, where);
-    f.allow_only({"http", "air", "radio", "spi", "gpiochip", "radio_reset", "radio_dio0", "db", "web", "keys", "ws_queue_limit"},
+    f.allow_only({"http", "air", "radio", "spi", "gpiochip", "radio_reset", "radio_dio0", "db", "web", "keys", "ws_queue_limit",
+                  "max_connections"},
                  kLoraKeys);
     auto host_port = [&](const char* key) {
         const std::string text_value = f.string(key);
@@ -38,6 +39,13 @@ GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConf
         const long long n = f.integer("ws_queue_limit");
         if (n < 1 || n > 100000) throw ConfigError(where + ": key 'ws_queue_limit' must be 1..100000");
         c.ws_queue_limit = static_cast<int>(n);
+    }
+    if (f.has("max_connections")) {
+        const long long n = f.integer("max_connections");
+        if (n < 1 || n > kMaxConnectionsLimit) {
+            throw ConfigError(where + ": key 'max_connections' must be 1.." + std::to_string(kMaxConnectionsLimit));
+        }
+        c.max_connections = static_cast<int>(n);
     }
     return c;
 }

@@ -7,6 +7,9 @@
 
 namespace reckon::gateway {
 
+/// The largest --max-connections (max_connections) accepted.
+inline constexpr int kMaxConnectionsLimit = 1000000;
+
 /// Everything `reckon-gateway serve` needs; defaults, then a JSON config file, then flags.
 struct GatewayConfig {
     HostPort http{"127.0.0.1", 8080};  ///< dashboard and REST API
@@ -27,10 +30,12 @@ struct GatewayConfig {
     /// Per WebSocket client: messages waiting beyond this drop the oldest (a slow tab never
     /// stalls ingest or grows memory).
     int ws_queue_limit = 512;
+    /// HTTP connections (WebSocket clients included) open at once; more are closed at accept.
+    int max_connections = 256;
 };
 
 /// Reads a JSON config file (keys: http, air, radio, spi, gpiochip, radio_reset, radio_dio0, the
-/// LoRa keys of LoraSettings, db, web, keys, ws_queue_limit) over `base`; throws
+/// LoRa keys of LoraSettings, db, web, keys, ws_queue_limit, max_connections) over `base`; throws
 /// ConfigError naming the file and key.
 GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConfig base);
 

@@ -21,9 +21,12 @@ public:
     virtual std::string stop_recording() = 0;
 };
 
+/// A JSON error answer {"error": message} (bytes of `message` that are not UTF-8 replaced).
+HttpResponse error_response(const HttpRequest& req, boost::beast::http::status status, const std::string& message);
+
 /// The node's REST routes, as a pure function of the request (no sockets), so they are tested
 /// directly: GET /api/status; POST /api/record/start and /api/record/stop with
-/// "Authorization: Bearer <token>". An empty `token` disables the recording endpoints (403).
+/// "Authorization: Bearer <token>" (the scheme in any case). An empty `token` disables the recording endpoints (403).
 HttpResponse route_node_request(const HttpRequest& req, NodeControl& node, const std::string& token);
 
 }  // namespace reckon::node

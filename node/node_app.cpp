@@ -154,9 +154,9 @@ void NodeApp::start() {
                                                asio::post(io_, [this, bytes = std::move(p.bytes)] { on_downlink(bytes); });
                                            });
     try {
-        http_.emplace(io_, config_.http, [this](const HttpRequest& req) {
-            return route_node_request(req, *this, config_.token);
-        });
+        http_.emplace(
+            io_, config_.http, [this](const HttpRequest& req) { return route_node_request(req, *this, config_.token); },
+            static_cast<std::size_t>(config_.max_connections));
     } catch (const std::exception& e) {
         throw std::runtime_error("--http " + to_string(config_.http) + ": " + e.what());
     }
@@ -522,6 +522,10 @@ nlohmann::json NodeApp::status() const {
         {"storage_errors", storage_errors_},
         {"storage_last_error", last_storage_error_},
     };
+    const auto connections = http_ ? http_->connection_stats() : HttpServer::ConnectionStats{};
+    j["connections_open"] = connections.open;
+    j["connections_refused"] = connections.refused;
+    j["accept_errors"] = connections.accept_errors;
     return j;
 }
 

@@ -37,7 +37,8 @@ NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig c) {
     const JsonFields f(j, where);
     f.allow_only({"node_id", "air", "imu", "i2c", "gpiochip", "imu_int", "radio", "spi", "radio_reset", "radio_dio0",
                   "http", "token", "rate_hz", "fix_rate_hz", "log_dir", "seed", "algorithm", "nav", "vehicle",
-                  "mounting", "calibration", "use_mag", "key", "state_dir", "region", "status_interval_s", "queue_limit"},
+                  "mounting", "calibration", "use_mag", "key", "state_dir", "region", "status_interval_s", "queue_limit",
+                  "max_connections"},
                  kLoraKeys);
     if (f.has("node_id")) {
         const long long id = f.integer("node_id");
@@ -74,6 +75,11 @@ NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig c) {
         const long long n = f.integer("queue_limit");
         if (n < 1) throw ConfigError(where + ": key 'queue_limit' must be at least 1 fix");
         c.queue_limit = static_cast<std::uint64_t>(n);
+    }
+    if (f.has("max_connections")) {
+        const long long n = f.integer("max_connections");
+        if (n < 1) throw ConfigError(where + ": key 'max_connections' must be at least 1");
+        c.max_connections = static_cast<std::uint64_t>(n);
     }
     if (f.has("seed")) {
         const long long s = f.integer("seed");
@@ -155,6 +161,9 @@ void validate(const NodeConfig& c) {
     }
     if (c.queue_limit < 1 || c.queue_limit > 10000000) {
         throw ConfigError("--queue-limit (queue_limit) must be 1..10000000 fixes, got " + std::to_string(c.queue_limit));
+    }
+    if (c.max_connections < 1 || c.max_connections > 1000000) {
+        throw ConfigError("--max-connections (max_connections) must be 1..1000000, got " + std::to_string(c.max_connections));
     }
 }
 

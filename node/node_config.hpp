@@ -46,6 +46,7 @@ struct NodeConfig {
     std::string region = "eu868";       ///< duty-cycle rules: eu868, us915 or none
     double status_interval_s = 30.0;    ///< a status frame this often (and a probe while the link is down)
     std::uint64_t queue_limit = 100000; ///< fixes the node holds at most for store-and-forward
+    std::uint64_t max_connections = 256; ///< HTTP connections open at once; more are closed at accept
 
     std::filesystem::path effective_state_dir() const { return state_dir.empty() ? log_dir : state_dir; }
 };
@@ -53,7 +54,7 @@ struct NodeConfig {
 /// Reads a JSON config file (keys: node_id, air, imu, i2c, gpiochip, imu_int, radio, spi,
 /// radio_reset, radio_dio0, the LoRa keys of LoraSettings, http, token, rate_hz, fix_rate_hz,
 /// log_dir, seed, algorithm, nav, vehicle, mounting, calibration, use_mag, key, state_dir, region,
-/// status_interval_s, queue_limit) over `base`. Throws ConfigError naming the file and key.
+/// status_interval_s, queue_limit, max_connections) over `base`. Throws ConfigError naming the file and key.
 NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig base);
 
 /// Checks ranges and combinations; throws ConfigError naming the flag and its config key.

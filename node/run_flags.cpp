@@ -75,6 +75,12 @@ NodeConfig merge_run_flags(const CLI::App& run, const RunFlags& f) {
         if (f.queue_limit < 1) throw ConfigError("--queue-limit must be at least 1 fix, got " + std::to_string(f.queue_limit));
         c.queue_limit = static_cast<std::uint64_t>(f.queue_limit);
     }
+    if (run.count("--max-connections")) {
+        if (f.max_connections < 1) {
+            throw ConfigError("--max-connections must be at least 1, got " + std::to_string(f.max_connections));
+        }
+        c.max_connections = static_cast<std::uint64_t>(f.max_connections);
+    }
     validate(c);
     return c;
 }
@@ -103,6 +109,8 @@ void add_run_flags(CLI::App* run, RunFlags& f) {
     run->add_option("--region", f.region, "duty-cycle rules: eu868 (1 % of any hour), us915 (400 ms dwell) or none (config: region; default eu868)");
     run->add_option("--status-interval", f.status_interval_s, "seconds between status frames, 1..86400 (config: status_interval_s; default 30)");
     run->add_option("--queue-limit", f.queue_limit, "fixes kept at most for store-and-forward; the oldest go first (config: queue_limit; default 100000)");
+    run->add_option("--max-connections", f.max_connections,
+                    "HTTP connections open at once; more are closed at accept (config: max_connections; default 256)");
 }
 
 }  // namespace reckon::node

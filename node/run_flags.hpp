@@ -16,6 +16,7 @@ struct RunFlags {
     std::string key, state_dir, region;
     double status_interval_s = 0;
     long long queue_limit = 0;
+    long long max_connections = 0;
     int imu_int = -1, reset = 0, dio0 = 0;
     double frequency_hz = 0, bandwidth_hz = 0;
     int sf = 0, cr = 0, tx_power = 0, sync_word = 0;

@@ -22,21 +22,33 @@ HttpResponse plain_error(const HttpRequest& req, http::status status, std::strin
     HttpResponse res{status, req.version()};
     res.set(http::field::content_type, "application/json");
     res.keep_alive(req.keep_alive());
-    res.body() = nlohmann::json{{"error", std::string(text)}}.dump();
+    // The text may quote the request (its path): bytes that are not UTF-8 are replaced, not thrown.
+    res.body() = nlohmann::json{{"error", std::string(text)}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     res.prepare_payload();
     return res;
+}
+
+// Whether a read error says the client sent something we can answer (a limit, a malformed
+// request) rather than that the connection ended or timed out.
+bool answerable(const beast::error_code& ec) {
+    if (ec.category() != beast::http::make_error_code(http::error::bad_target).category()) return false;
+    return ec != http::error::end_of_stream && ec != http::error::partial_message;
 }
 
 }  // namespace
 
 HttpSession::HttpSession(boost::asio::ip::tcp::socket socket, const HttpContext& ctx)
-    : stream_(std::move(socket)), ctx_(ctx) {}
+    : stream_(std::move(socket)), ctx_(ctx) {
+    ctx_.connections->open.fetch_add(1, std::memory_order_relaxed);
+}
+
+HttpSession::~HttpSession() { ctx_.connections->open.fetch_sub(1, std::memory_order_relaxed); }
 
 void HttpSession::run() { read_next(); }
 
 void HttpSession::read_next() {
     parser_.emplace();
-    parser_->body_limit(64 * 1024);
+    parser_->body_limit(kBodyLimitBytes);
     stream_.expires_after(std::chrono::seconds(30));
     http::async_read(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
         self->on_read(ec);
@@ -44,11 +56,12 @@ void HttpSession::read_next() {
 }
 
 void HttpSession::on_read(beast::error_code ec) {
-    if (ec == http::error::body_limit) {
-        HttpRequest req;
-        return send(plain_error(req, http::status::payload_too_large, "request body over 64 KiB"));
+    if (ec == http::error::body_limit) return refuse(http::status::payload_too_large, "request body over 64 KiB");
+    if (ec == http::error::header_limit) {
+        return refuse(http::status::request_header_fields_too_large, "request header over 8 KiB");
     }
-    if (ec) return close();
+    if (ec && answerable(ec)) return refuse(http::status::bad_request, "malformed HTTP request: " + ec.message());
+    if (ec) return close();  // timeout, or the client closed
     HttpRequest req = parser_->release();
     const std::string_view target = req.target();
 
@@ -100,9 +113,32 @@ void HttpSession::send(HttpResponse res) {
     });
 }
 
+void HttpSession::refuse(http::status status, std::string_view text) {
+    // The header, when it was read, gives the version to answer in; the rest of the request is
+    // still unread, so the connection cannot carry another one.
+    HttpResponse res = plain_error(parser_->get(), status, text);
+    res.keep_alive(false);
+    drain_on_close_ = true;
+    send(std::move(res));
+}
+
 void HttpSession::close() {
     beast::error_code ec;
     stream_.socket().shutdown(boost::asio::ip::tcp::socket::shutdown_send, ec);
+    if (drain_on_close_) {
+        drain_on_close_ = false;
+        stream_.expires_after(std::chrono::seconds(2));
+        drain(1024 * 1024);
+    }
+}
+
+void HttpSession::drain(std::size_t budget_bytes) {
+    stream_.async_read_some(buffer_.prepare(16 * 1024), [self = shared_from_this(), budget_bytes](beast::error_code ec,
+                                                                                                  std::size_t n) {
+        // Ends at the client's close, at the expiry, or past the budget; the socket closes with us.
+        if (ec || n >= budget_bytes) return;
+        self->drain(budget_bytes - n);
+    });
 }
 
 }  // namespace reckon::gateway

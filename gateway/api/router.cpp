@@ -24,7 +24,9 @@ HttpResponse json_response(const HttpRequest& req, http::status status, const nl
     res.set(http::field::content_type, "application/json");
     res.set(http::field::cache_control, "no-store");
     res.keep_alive(req.keep_alive());
-    res.body() = body.dump();
+    // A request's path or a stored name may hold bytes that are not UTF-8: replace them (U+FFFD)
+    // rather than throw, so no input can make an answer fail to build.
+    res.body() = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     res.prepare_payload();
     return res;
 }
@@ -32,6 +34,14 @@ HttpResponse json_response(const HttpRequest& req, http::status status, const nl
 HttpResponse error(const HttpRequest& req, http::status status, const std::string& message) {
     return json_response(req, status, {{"error", message}});
 }
+
+}  // namespace
+
+HttpResponse api_error(const HttpRequest& req, http::status status, const std::string& message) {
+    return error(req, status, message);
+}
+
+namespace {
 
 std::vector<std::string_view> split_path(std::string_view path) {
     std::vector<std::string_view> parts;
@@ -132,7 +142,7 @@ HttpResponse ApiRouter::handle(const HttpRequest& req, std::int64_t now_ms) {
                 nlohmann::json body;
                 try {
                     body = nlohmann::json::parse(req.body());
-                } catch (const nlohmann::json::parse_error&) {
+                } catch (const nlohmann::json::exception&) {  // a syntax error, or a number out of range
                     return error(req, http::status::bad_request, "body must be JSON: {\"action\":\"start\"|\"stop\"}");
                 }
                 const auto action = body.is_object() && body.contains("action") && body["action"].is_string()
@@ -176,6 +186,10 @@ HttpResponse ApiRouter::handle(const HttpRequest& req, std::int64_t now_ms) {
         }
     } catch (const StoreError& e) {
         return error(req, http::status::service_unavailable, std::string("database: ") + e.what());
+    } catch (const std::exception& e) {
+        // A request must never end the database thread: whatever a handler did not foresee is
+        // that request's failure alone.
+        return error(req, http::status::internal_server_error, std::string("internal error: ") + e.what());
     }
     return error(req, http::status::not_found, "no such endpoint: " + std::string(path));
 }
@@ -192,7 +206,8 @@ HttpResponse ApiRouter::command(const HttpRequest& req, std::uint16_t node_id, s
     nlohmann::json body;
     try {
         body = nlohmann::json::parse(req.body());
-    } catch (const nlohmann::json::parse_error&) {
+    } catch (const nlohmann::json::exception&) {
+        // Not only parse_error: a number beyond a double (1e400) throws out_of_range.
         return error(req, http::status::bad_request, kUsage);
     }
     if (!body.is_object() || !body.contains("command") || !body["command"].is_string()) {

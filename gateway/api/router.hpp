@@ -17,6 +17,9 @@ namespace reckon::gateway {
 using HttpRequest = boost::beast::http::request<boost::beast::http::string_body>;
 using HttpResponse = boost::beast::http::response<boost::beast::http::string_body>;
 
+/// A JSON error answer {"error": message} (bytes of `message` that are not UTF-8 replaced).
+HttpResponse api_error(const HttpRequest& req, boost::beast::http::status status, const std::string& message);
+
 /// The REST API as a function of the request: no sockets, so it is tested directly. Runs on the
 /// database thread, which owns the Store and the CommandBook.
 class ApiRouter {

@@ -7,8 +7,11 @@
 
 namespace reckon::gateway {
 
-/// Maps a request path to a file under `root` ("/" is index.html). std::nullopt for a path that
-/// would leave the root ("..", a backslash, a NUL) or that names no regular file.
+/// Maps a request target to a regular file under `root` ("/" and "dir/" are index.html), as its
+/// canonical path. The path is percent-decoded first; std::nullopt for a bad escape, an escaped
+/// separator or NUL (%2f, %5c, %00), a backslash or NUL, an empty, "." or ".." segment (so
+/// "//etc/passwd" is no absolute path), a file whose real path (symlinks resolved) is outside the
+/// real root, and anything that is not a regular file.
 std::optional<std::filesystem::path> resolve_static_path(const std::filesystem::path& root, std::string_view target);
 
 /// Content-Type for a file name by extension.

@@ -36,6 +36,9 @@ ServeCommand::ServeCommand(CLI::App& app)
                      "without it every frame is rejected as unknown_node");
     sub_->add_option("--ws-queue-limit", ws_queue_limit_,
                      "messages a slow WebSocket client may have waiting (config: ws_queue_limit; default 512)");
+    sub_->add_option("--max-connections", max_connections_,
+                     "HTTP connections (WebSocket clients included) open at once; more are closed at accept "
+                     "(config: max_connections; default 256)");
 }
 
 int ServeCommand::run() {
@@ -64,6 +67,12 @@ int ServeCommand::run() {
         if (sub_->count("--ws-queue-limit")) {
             if (ws_queue_limit_ < 1 || ws_queue_limit_ > 100000) throw ConfigError("--ws-queue-limit must be 1..100000");
             c.ws_queue_limit = ws_queue_limit_;
+        }
+        if (sub_->count("--max-connections")) {
+            if (max_connections_ < 1 || max_connections_ > kMaxConnectionsLimit) {
+                throw ConfigError("--max-connections must be 1.." + std::to_string(kMaxConnectionsLimit));
+            }
+            c.max_connections = max_connections_;
         }
         validate(c);
     } catch (const ConfigError& e) {

@@ -62,3 +62,8 @@ function(reckon_add_fuzz_target)
   add_test(NAME fuzz.${F_NAME} COMMAND ${command})
   set_tests_properties(fuzz.${F_NAME} PROPERTIES TIMEOUT 180 LABELS fuzz)
 endfunction()
+
+# The HTTP surfaces of both servers (issue 12): a raw request, parsed as the server parses it,
+# through the router (and the static files); see the targets' heads for their invariants.
+reckon_add_fuzz_target(NAME gateway_router_fuzz SOURCES gateway_router_fuzz.cpp LIBS reckon_gateway_lib RUNS 20000)
+reckon_add_fuzz_target(NAME node_router_fuzz SOURCES node_router_fuzz.cpp LIBS reckon_node_lib RUNS 20000)

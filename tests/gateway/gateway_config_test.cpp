@@ -67,5 +67,16 @@ TEST(GatewayConfig, KeysNamesADirectory) {
     EXPECT_NE(error_of(R"({"keys": 5})").find("'keys'"), std::string::npos);
 }
 
+TEST(GatewayConfig, MaxConnectionsBoundsTheListener) {
+    EXPECT_EQ(GatewayConfig{}.max_connections, 256);
+    const auto file = write_temp(R"({"max_connections": 8})");
+    const GatewayConfig c = load_gateway_config(file, GatewayConfig{});
+    std::filesystem::remove(file);
+    EXPECT_EQ(c.max_connections, 8);
+    EXPECT_NE(error_of(R"({"max_connections": 0})").find("'max_connections'"), std::string::npos);
+    EXPECT_NE(error_of(R"({"max_connections": 1e9})").find("'max_connections'"), std::string::npos);
+    EXPECT_NE(error_of(R"({"max_connections": "many"})").find("'max_connections'"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace reckon::gateway

@@ -295,5 +295,56 @@ TEST_F(RouterTest, BadRequestsGetClearErrors) {
     EXPECT_EQ(store.fix_count(), 5);  // nor touched what was stored
 }
 
+// Issue 12: a path byte that is not UTF-8 made the error JSON throw type_error.316 on the
+// database thread, and a number beyond a double threw out_of_range.406 while parsing the body.
+TEST_F(RouterTest, BytesThatAreNotUtf8AnswerWithValidJson) {
+    for (const std::string target : {std::string("/api/\xff"), std::string("/api/x\xc3"),
+                                     std::string("/api/\xed\xa0\x80"), std::string("/api/\xf8\x88\x80\x80\x80")}) {
+        HttpResponse res;
+        ASSERT_NO_THROW(res = call(http::verb::get, target)) << target;
+        EXPECT_EQ(res.result(), http::status::not_found);
+        nlohmann::json j;
+        ASSERT_NO_THROW(j = nlohmann::json::parse(res.body())) << res.body();  // parse validates UTF-8
+        EXPECT_NE(j["error"].get<std::string>().find("\xEF\xBF\xBD"), std::string::npos) << "U+FFFD replaces the byte";
+    }
+    HttpResponse res;
+    ASSERT_NO_THROW(res = call(http::verb::get, "/api/nodes/\xff/tracks"));
+    EXPECT_EQ(res.result(), http::status::bad_request);
+}
+
+TEST_F(RouterTest, NumbersBeyondTheirRangeAre400) {
+    for (const char* body : {R"({"command":"set_fix_interval","fix_interval_s":1e400})",
+                             R"({"command":"set_fix_interval","fix_interval_s":-1e400})",
+                             R"({"command":"set_fix_interval","fix_interval_s":1e308})",
+                             R"({"command":"set_fix_interval","fix_interval_s":18446744073709551616})"}) {
+        HttpResponse res;
+        ASSERT_NO_THROW(res = call(http::verb::post, "/api/nodes/1/command", body)) << body;
+        EXPECT_EQ(res.result(), http::status::bad_request) << body;
+        EXPECT_TRUE(json_of(res).contains("error")) << res.body();
+    }
+    HttpResponse res;
+    ASSERT_NO_THROW(res = call(http::verb::post, "/api/nodes/1/record", R"({"action":"start","n":1e999})"));
+    EXPECT_EQ(res.result(), http::status::bad_request);
+    // Invalid UTF-8 inside a JSON string is the parser's to refuse: 400, not a throw.
+    ASSERT_NO_THROW(res = call(http::verb::post, "/api/nodes/1/command", "{\"command\":\"\xff\"}"));
+    EXPECT_EQ(res.result(), http::status::bad_request);
+    EXPECT_FALSE(commands.entry(1));
+    // The router still answers what is right.
+    EXPECT_EQ(call(http::verb::post, "/api/nodes/1/command", R"({"command":"set_fix_interval","fix_interval_s":2})").result(),
+              http::status::accepted);
+}
+
+TEST_F(RouterTest, AnExceptionOfAHandlerIsA500) {
+    ApiRouter throwing{store, commands, stats, status, []() -> nlohmann::json { throw std::runtime_error("extra stats broke"); }};
+    HttpRequest req{http::verb::get, "/api/stats", 11};
+    HttpResponse res;
+    ASSERT_NO_THROW(res = throwing.handle(req, 0));
+    EXPECT_EQ(res.result(), http::status::internal_server_error);
+    EXPECT_NE(json_of(res)["error"].get<std::string>().find("extra stats broke"), std::string::npos);
+    const HttpResponse e = api_error(req, http::status::internal_server_error, "bad \xff byte");
+    EXPECT_EQ(e.result(), http::status::internal_server_error);
+    EXPECT_NO_THROW(json_of(e));
+}
+
 }  // namespace
 }  // namespace reckon::gateway

@@ -47,5 +47,15 @@ TEST_F(ServeKeysTest, AMissingDirectoryRefusesStart) {
     EXPECT_NE(o.err.find("not a directory"), std::string::npos) << o.err;
 }
 
+TEST_F(ServeKeysTest, AMaxConnectionsOutOfRangeRefusesStart) {
+    for (const char* n : {"0", "-1", "1000001"}) {
+        const auto o = testing::run_command<ServeCommand>(
+            "serve", {"--web", RECKON_SOURCE_DIR "/web", "--db", (dir.path() / "gw.db").string(), "--http", "127.0.0.1:0",
+                      "--air", "127.0.0.1:0", "--max-connections", n});
+        EXPECT_EQ(o.status, 2) << n;
+        EXPECT_NE(o.err.find("--max-connections"), std::string::npos) << o.err;
+    }
+}
+
 }  // namespace
 }  // namespace reckon::gateway

@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(reckon_integration_tests
   air_relay.cpp
   http_client.cpp
+  http_hardening_test.cpp
   process.cpp
   system_test.cpp
 )

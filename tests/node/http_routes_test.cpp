@@ -76,5 +76,52 @@ TEST(NodeRoutes, FailuresAndWrongMethodsAndPaths) {
     EXPECT_EQ(route_node_request(request(http::verb::get, "/nope"), node, "s").result(), http::status::not_found);
 }
 
+// RFC 7235: the auth scheme is case-insensitive; the token stays exact.
+TEST(NodeRoutes, TheBearerSchemeMatchesInAnyCase) {
+    FakeNode node;
+    for (const char* auth : {"bearer secret", "BEARER secret", "BeArEr secret", "Bearer  secret"}) {
+        node.recording = false;
+        const auto res = route_node_request(request(http::verb::post, "/api/record/start", auth), node, "secret");
+        EXPECT_EQ(res.result(), http::status::ok) << auth;
+        EXPECT_TRUE(node.recording) << auth;
+    }
+    for (const char* auth : {"bearer SECRET", "bearersecret", "bearer", "bearer ", "Bearers secret", "Bear secret"}) {
+        const auto res = route_node_request(request(http::verb::post, "/api/record/stop", auth), node, "secret");
+        EXPECT_EQ(res.result(), http::status::unauthorized) << auth;
+    }
+}
+
+// Issue 12: GET /\xff built an error JSON that threw type_error.316 and ended the node.
+TEST(NodeRoutes, PathsThatAreNotUtf8AnswerWithValidJson) {
+    FakeNode node;
+    for (const std::string target : {std::string("/\xff"), std::string("/api/\xc3"), std::string("/\xed\xa0\x80?x=\xff")}) {
+        HttpResponse res;
+        ASSERT_NO_THROW(res = route_node_request(request(http::verb::get, target), node, "s")) << target;
+        EXPECT_EQ(res.result(), http::status::not_found);
+        nlohmann::json j;
+        ASSERT_NO_THROW(j = nlohmann::json::parse(res.body())) << res.body();
+        EXPECT_NE(j["error"].get<std::string>().find("\xEF\xBF\xBD"), std::string::npos);
+    }
+    // A status that carries such bytes (a log file name) is answered too.
+    class OddStatus final : public NodeControl {
+    public:
+        nlohmann::json status() const override { return {{"log_file", "/logs/\xff.csv"}}; }
+        std::string start_recording() override { return {}; }
+        std::string stop_recording() override { return {}; }
+    } odd;
+    HttpResponse res;
+    ASSERT_NO_THROW(res = route_node_request(request(http::verb::get, "/api/status"), odd, "s"));
+    EXPECT_EQ(res.result(), http::status::ok);
+    EXPECT_NO_THROW(nlohmann::json::parse(res.body()));
+}
+
+TEST(NodeRoutes, ErrorResponsesAreJson) {
+    const auto req = request(http::verb::post, "/api/record/start");
+    const auto res = error_response(req, http::status::payload_too_large, "request body over 16 KiB \xff");
+    EXPECT_EQ(res.result(), http::status::payload_too_large);
+    EXPECT_EQ(res[http::field::content_type], "application/json");
+    EXPECT_NE(nlohmann::json::parse(res.body())["error"].get<std::string>().find("16 KiB"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace reckon::node

@@ -170,6 +170,14 @@ TEST_F(NodeConfigTest, BadWireV1ValuesNameTheirKey) {
     EXPECT_NE(error_of(R"({"state_dir": true})").find("'state_dir'"), std::string::npos);
 }
 
+TEST_F(NodeConfigTest, MaxConnectionsBoundsTheHttpServer) {
+    EXPECT_EQ(NodeConfig{}.max_connections, 256u);
+    EXPECT_EQ(load_node_config(write(R"({"max_connections": 4})"), NodeConfig{}).max_connections, 4u);
+    EXPECT_NE(error_of(R"({"max_connections": 0})").find("'max_connections'"), std::string::npos);
+    EXPECT_NE(error_of(R"({"max_connections": 1.5})").find("'max_connections'"), std::string::npos);
+    EXPECT_NE(error_of(R"({"max_connections": 99999999})").find("--max-connections (max_connections)"), std::string::npos);
+}
+
 TEST_F(NodeConfigTest, MissingFileIsAnError) {
     EXPECT_THROW(load_node_config("/nonexistent/reckon.json", NodeConfig{}), ConfigError);
 }

@@ -37,6 +37,7 @@ TEST(RunFlags, DefaultsOfTheV1Settings) {
     EXPECT_EQ(c.region, "eu868");
     EXPECT_EQ(c.status_interval_s, 30.0);
     EXPECT_EQ(c.queue_limit, 100000u);
+    EXPECT_EQ(c.max_connections, 256u);
     EXPECT_TRUE(c.key.empty());
     EXPECT_EQ(c.effective_state_dir(), c.log_dir) << "the state dir defaults to the log dir";
     EXPECT_FALSE(c.node_id_given);
@@ -59,6 +60,7 @@ TEST(RunFlags, EveryV1FlagAndTheOldOnesStillWork) {
     EXPECT_EQ(c.air.port, 1800);
     EXPECT_FALSE(c.use_mag);
     EXPECT_EQ(parse({"--region", "none"}).region, "none");
+    EXPECT_EQ(parse({"--max-connections", "12"}).max_connections, 12u);
 }
 
 TEST(RunFlags, EachBadValueNamesItsFlag) {
@@ -72,6 +74,9 @@ TEST(RunFlags, EachBadValueNamesItsFlag) {
         {{"--queue-limit", "0"}, "--queue-limit"},
         {{"--queue-limit", "-1"}, "--queue-limit"},
         {{"--queue-limit", "20000000"}, "--queue-limit"},
+        {{"--max-connections", "0"}, "--max-connections"},
+        {{"--max-connections", "-5"}, "--max-connections"},
+        {{"--max-connections", "2000000"}, "--max-connections"},
         {{"--node-id", "0"}, "--node-id"},
         {{"--rate", "5"}, "--rate"},
     };
