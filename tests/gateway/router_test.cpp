@@ -298,7 +298,7 @@ TEST_F(RouterTest, BadRequestsGetClearErrors) {
 // Issue 12: a path byte that is not UTF-8 made the error JSON throw type_error.316 on the
 // database thread, and a number beyond a double threw out_of_range.406 while parsing the body.
 TEST_F(RouterTest, BytesThatAreNotUtf8AnswerWithValidJson) {
-    for (const std::string target : {std::string("/api/\xff"), std::string("/api/x\xc3"),
+    for (const std::string& target : {std::string("/api/\xff"), std::string("/api/x\xc3"),
                                      std::string("/api/\xed\xa0\x80"), std::string("/api/\xf8\x88\x80\x80\x80")}) {
         HttpResponse res;
         ASSERT_NO_THROW(res = call(http::verb::get, target)) << target;

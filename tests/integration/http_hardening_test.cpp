@@ -353,7 +353,7 @@ TEST_F(HttpHardeningTest, BytesThatAreNotUtf8AndHugeNumbersDoNotEndTheGateway) {
 TEST_F(HttpHardeningTest, BytesThatAreNotUtf8DoNotEndTheNode) {
     const auto gw = start_gateway();
     const auto node = start_node(gw.air);
-    for (const std::string target : {std::string("/\xff"), std::string("/api/\xff"), std::string("/api/status\xff"),
+    for (const std::string& target : {std::string("/\xff"), std::string("/api/\xff"), std::string("/api/status\xff"),
                                      std::string("/api/record/\xc3")}) {
         const RawReply r = exchange(node.http, get_request(target));
         EXPECT_EQ(r.status, 404) << target << "\n" << r.head;
@@ -370,7 +370,7 @@ TEST_F(HttpHardeningTest, MalformedRequestsGetA400AndTheServersGoOn) {
     const auto gw = start_gateway();
     const auto node = start_node(gw.air);
     for (const std::uint16_t port : {gw.http, node.http}) {
-        for (const std::string bad : {std::string("GET / HTTP/x.1\r\n\r\n"), std::string("G\x01T / HTTP/1.1\r\n\r\n"),
+        for (const std::string& bad : {std::string("GET / HTTP/x.1\r\n\r\n"), std::string("G\x01T / HTTP/1.1\r\n\r\n"),
                                       std::string("GET / HTTP/1.1\r\nBad Header\r\n\r\n"),
                                       std::string("POST /api/x HTTP/1.1\r\nContent-Length: -4\r\n\r\n")}) {
             const RawReply r = exchange(port, bad);

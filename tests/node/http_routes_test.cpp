@@ -94,7 +94,7 @@ TEST(NodeRoutes, TheBearerSchemeMatchesInAnyCase) {
 // Issue 12: GET /\xff built an error JSON that threw type_error.316 and ended the node.
 TEST(NodeRoutes, PathsThatAreNotUtf8AnswerWithValidJson) {
     FakeNode node;
-    for (const std::string target : {std::string("/\xff"), std::string("/api/\xc3"), std::string("/\xed\xa0\x80?x=\xff")}) {
+    for (const std::string& target : {std::string("/\xff"), std::string("/api/\xc3"), std::string("/\xed\xa0\x80?x=\xff")}) {
         HttpResponse res;
         ASSERT_NO_THROW(res = route_node_request(request(http::verb::get, target), node, "s")) << target;
         EXPECT_EQ(res.result(), http::status::not_found);
