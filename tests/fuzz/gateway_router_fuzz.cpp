@@ -58,7 +58,7 @@ struct World {
 
     World() {
         for (std::uint32_t seq = 0; seq < 5; ++seq) {
-            Fix f;
+            reckon::Fix f;
             f.node_id = 1;
             f.track_id = 1;
             f.seq = seq;

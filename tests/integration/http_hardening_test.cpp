@@ -123,7 +123,7 @@ struct RawReply {
 };
 
 // One raw request ("Connection: close" in it), read until the server closes.
-RawReply exchange(std::uint16_t port, const std::string& request) {
+RawReply raw_exchange(std::uint16_t port, const std::string& request) {
     Connection c(port);
     c.send_all(request);
     const std::string raw = c.read_until_close(5s);
@@ -288,15 +288,15 @@ protected:
 
 TEST_F(HttpHardeningTest, GatewayServesNoFileOutsideItsWebRoot) {
     const auto gw = start_gateway();
-    ASSERT_EQ(exchange(gw.http, get_request("/")).status, 200) << "the dashboard itself is served";
+    ASSERT_EQ(raw_exchange(gw.http, get_request("/")).status, 200) << "the dashboard itself is served";
     for (const std::string& target : attack_targets()) {
-        const RawReply r = exchange(gw.http, get_request(target));
+        const RawReply r = raw_exchange(gw.http, get_request(target));
         EXPECT_TRUE(refused_without_a_file(r, target));
         EXPECT_EQ(r.status, 404) << target;
         EXPECT_TRUE(is_json_error(r)) << target;
     }
     EXPECT_FALSE(gw.process->poll()) << "the gateway must still run";
-    const RawReply page = exchange(gw.http, get_request("/"));
+    const RawReply page = raw_exchange(gw.http, get_request("/"));
     EXPECT_EQ(page.status, 200);
     EXPECT_EQ(page.body, read_file(web_dir() / "index.html"));
 }
@@ -305,7 +305,7 @@ TEST_F(HttpHardeningTest, NodeServesNoFileAndSurvivesTheSameForms) {
     const auto gw = start_gateway();
     const auto node = start_node(gw.air);
     for (const std::string& target : attack_targets()) {
-        const RawReply r = exchange(node.http, get_request(target));
+        const RawReply r = raw_exchange(node.http, get_request(target));
         EXPECT_TRUE(refused_without_a_file(r, target));
         EXPECT_TRUE(is_json_error(r)) << target;
     }
@@ -327,19 +327,19 @@ TEST_F(HttpHardeningTest, BytesThatAreNotUtf8AndHugeNumbersDoNotEndTheGateway) {
         10s))
         << "node 1 should reach the gateway";
 
-    RawReply r = exchange(gw.http, get_request("/api/\xff"));
+    RawReply r = raw_exchange(gw.http, get_request("/api/\xff"));
     EXPECT_EQ(r.status, 404) << r.head;
     EXPECT_TRUE(is_json_error(r));
-    r = exchange(gw.http, get_request("/api/nodes/1/\xc3\x28?q=\xff"));
+    r = raw_exchange(gw.http, get_request("/api/nodes/1/\xc3\x28?q=\xff"));
     EXPECT_EQ(r.status, 404) << r.head;
     EXPECT_TRUE(is_json_error(r));
-    r = exchange(gw.http, post_request("/api/nodes/1/command", R"({"command":"set_fix_interval","fix_interval_s":1e400})"));
+    r = raw_exchange(gw.http, post_request("/api/nodes/1/command", R"({"command":"set_fix_interval","fix_interval_s":1e400})"));
     EXPECT_EQ(r.status, 400) << r.head;
     EXPECT_TRUE(is_json_error(r));
-    r = exchange(gw.http, post_request("/api/nodes/1/record", R"({"action":"start","x":-1e400})"));
+    r = raw_exchange(gw.http, post_request("/api/nodes/1/record", R"({"action":"start","x":-1e400})"));
     EXPECT_EQ(r.status, 400) << r.head;
     EXPECT_TRUE(is_json_error(r));
-    r = exchange(gw.http, post_request("/api/nodes/1/command", "{\"command\":\"\xff\"}"));
+    r = raw_exchange(gw.http, post_request("/api/nodes/1/command", "{\"command\":\"\xff\"}"));
     EXPECT_EQ(r.status, 400) << r.head;
     EXPECT_TRUE(is_json_error(r));
 
@@ -355,11 +355,11 @@ TEST_F(HttpHardeningTest, BytesThatAreNotUtf8DoNotEndTheNode) {
     const auto node = start_node(gw.air);
     for (const std::string& target : {std::string("/\xff"), std::string("/api/\xff"), std::string("/api/status\xff"),
                                      std::string("/api/record/\xc3")}) {
-        const RawReply r = exchange(node.http, get_request(target));
+        const RawReply r = raw_exchange(node.http, get_request(target));
         EXPECT_EQ(r.status, 404) << target << "\n" << r.head;
         EXPECT_TRUE(is_json_error(r)) << target;
     }
-    const RawReply r = exchange(node.http, post_request("/api/record/start", "{\"x\":1e400}", "Authorization: Bearer \xff\r\n"));
+    const RawReply r = raw_exchange(node.http, post_request("/api/record/start", "{\"x\":1e400}", "Authorization: Bearer \xff\r\n"));
     EXPECT_EQ(r.status, 401) << r.head;
     EXPECT_TRUE(is_json_error(r));
     ASSERT_FALSE(node.process->poll()) << "the node must survive: " << node.process->describe();
@@ -373,11 +373,11 @@ TEST_F(HttpHardeningTest, MalformedRequestsGetA400AndTheServersGoOn) {
         for (const std::string& bad : {std::string("GET / HTTP/x.1\r\n\r\n"), std::string("G\x01T / HTTP/1.1\r\n\r\n"),
                                       std::string("GET / HTTP/1.1\r\nBad Header\r\n\r\n"),
                                       std::string("POST /api/x HTTP/1.1\r\nContent-Length: -4\r\n\r\n")}) {
-            const RawReply r = exchange(port, bad);
+            const RawReply r = raw_exchange(port, bad);
             EXPECT_EQ(r.status, 400) << port << ": " << bad << "\n" << r.head;
             EXPECT_TRUE(is_json_error(r)) << bad;
         }
-        const RawReply big_header = exchange(port, "GET / HTTP/1.1\r\nX-Big: " + std::string(9000, 'a') + "\r\n\r\n");
+        const RawReply big_header = raw_exchange(port, "GET / HTTP/1.1\r\nX-Big: " + std::string(9000, 'a') + "\r\n\r\n");
         EXPECT_EQ(big_header.status, 431) << big_header.head;
         EXPECT_TRUE(is_json_error(big_header));
     }
@@ -392,13 +392,13 @@ TEST_F(HttpHardeningTest, MalformedRequestsGetA400AndTheServersGoOn) {
 TEST_F(HttpHardeningTest, TheNodeMatchesTheBearerSchemeInAnyCase) {
     const auto gw = start_gateway();
     const auto node = start_node(gw.air);
-    RawReply r = exchange(node.http, post_request("/api/record/start", "", "Authorization: bearer secret\r\n"));
+    RawReply r = raw_exchange(node.http, post_request("/api/record/start", "", "Authorization: bearer secret\r\n"));
     ASSERT_EQ(r.status, 200) << r.head << r.body;
     EXPECT_TRUE(json::parse(r.body).value("recording", false)) << r.body;
-    r = exchange(node.http, post_request("/api/record/stop", "", "Authorization: BEARER secret\r\n"));
+    r = raw_exchange(node.http, post_request("/api/record/stop", "", "Authorization: BEARER secret\r\n"));
     ASSERT_EQ(r.status, 200) << r.head << r.body;
     EXPECT_FALSE(json::parse(r.body).value("recording", true)) << r.body;
-    r = exchange(node.http, post_request("/api/record/start", "", "Authorization: bearer SECRET\r\n"));
+    r = raw_exchange(node.http, post_request("/api/record/start", "", "Authorization: bearer SECRET\r\n"));
     EXPECT_EQ(r.status, 401) << "the token itself stays exact";
 }
 
@@ -409,7 +409,7 @@ TEST_F(HttpHardeningTest, BodiesOverTheLimitAre413OnBothServers) {
     const auto node = start_node(gw.air);
 
     // The node: 16 KiB; a 20 KB body was dropped without an answer.
-    RawReply r = exchange(node.http, post_request("/api/record/start", std::string(20000, 'x'),
+    RawReply r = raw_exchange(node.http, post_request("/api/record/start", std::string(20000, 'x'),
                                                   "Authorization: Bearer secret\r\n"));
     EXPECT_EQ(r.status, 413) << r.head;
     EXPECT_TRUE(is_json_error(r)) << r.body;
@@ -417,14 +417,14 @@ TEST_F(HttpHardeningTest, BodiesOverTheLimitAre413OnBothServers) {
     EXPECT_FALSE(get_json(node.http, "/api/status").value("recording", true)) << "a refused request must not record";
 
     // The gateway: 64 KiB; its answer was built from an empty request.
-    r = exchange(gw.http, post_request("/api/nodes/1/command", std::string(70000, ' ')));
+    r = raw_exchange(gw.http, post_request("/api/nodes/1/command", std::string(70000, ' ')));
     EXPECT_EQ(r.status, 413) << r.head;
     EXPECT_TRUE(is_json_error(r)) << r.body;
     EXPECT_TRUE(contains(r.head, "HTTP/1.1 413")) << r.head;
     EXPECT_TRUE(contains(r.head, "Content-Type: application/json")) << r.head;
     EXPECT_TRUE(contains(r.head, "Connection: close")) << r.head;
     // Declared but not sent: the answer comes from the header alone.
-    r = exchange(gw.http, "POST /api/x HTTP/1.1\r\nHost: a\r\nContent-Length: 100000000\r\n\r\n");
+    r = raw_exchange(gw.http, "POST /api/x HTTP/1.1\r\nHost: a\r\nContent-Length: 100000000\r\n\r\n");
     EXPECT_EQ(r.status, 413) << r.head;
 
     EXPECT_FALSE(gw.process->poll());
