@@ -64,6 +64,7 @@ private:
     void ingest_one(ReceiveQueue::Item item);
     /// The air's and the receive path's counters for /api/stats.
     nlohmann::json air_stats() const;
+    HttpResponse answer_api(const HttpRequest& req);
 
     boost::asio::io_context& net_;
     GatewayConfig config_;
