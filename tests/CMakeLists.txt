@@ -15,6 +15,7 @@ add_executable(reckon_common_tests
   common/estimator_properties_test.cpp
   common/experiment_study_test.cpp
   common/host_port_test.cpp
+  common/imu_csv_test.cpp
   common/json_fields_test.cpp
   common/madgwick_test.cpp
   common/nav_pipelines_test.cpp
@@ -25,7 +26,7 @@ add_executable(reckon_common_tests
   common/reference_harness.cpp
   common/simulator_test.cpp
 )
-target_link_libraries(reckon_common_tests PRIVATE reckon_common GTest::gtest_main)
+target_link_libraries(reckon_common_tests PRIVATE reckon_common reckon_text_file GTest::gtest_main)
 # The shared reference vectors and real recordings sit beside the checkout (../shared).
 set(RECKON_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The project's shared/ folder")
 target_compile_definitions(reckon_common_tests PRIVATE RECKON_SHARED_DIR="${RECKON_SHARED_DIR}")
