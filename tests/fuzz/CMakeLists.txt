@@ -62,3 +62,6 @@ function(reckon_add_fuzz_target)
   add_test(NAME fuzz.${F_NAME} COMMAND ${command})
   set_tests_properties(fuzz.${F_NAME} PROPERTIES TIMEOUT 180 LABELS fuzz)
 endfunction()
+
+# parse_imu_csv: the recordings `fuse`, `navigate`, `analyze` and `calibrate` read.
+reckon_add_fuzz_target(NAME imu_csv_fuzz SOURCES imu_csv_fuzz.cpp LIBS reckon_common RUNS 20000)
