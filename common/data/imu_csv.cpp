@@ -14,8 +14,8 @@ std::string_view trim(std::string_view s) {
     return s;
 }
 
-// Into a vector reused from row to row: one allocation for the whole file, at most
-// kMaxCsvLineBytes / 2 + 1 cells (the line is bounded before it gets here).
+// Into a vector reused from row to row: it grows to the widest line's cells, at most
+// kMaxCsvLineBytes + 1 (a line of commas; the line is bounded before it gets here).
 void split_cells(std::string_view line, std::vector<std::string_view>& cells) {
     cells.clear();
     while (true) {
@@ -102,8 +102,8 @@ private:
 };
 
 // The data rows (header excluded), after checking every line's length and the row limit, so that
-// the recording's vectors are sized once: growing them by doubling would peak at three times the
-// final size.
+// the recording's vectors are sized once: growing them by doubling reserves up to twice the final
+// size and copies every sample at each step.
 std::size_t count_rows(std::string_view text, std::size_t max_rows) {
     Lines lines(text);
     std::string_view line;
@@ -135,7 +135,6 @@ ImuRecording parse_imu_csv(std::string_view text, std::size_t max_rows) {
     if (!lines.next(header)) throw CsvError(1, "", "empty file: expected a header row t,gx,gy,gz,ax,ay,az,mx,my,mz");
     const std::size_t header_line = lines.number();
     std::vector<std::string_view> cells;
-    cells.reserve(kMaxCsvLineBytes / 2 + 1);
     split_cells(header, cells);
     std::array<int, kColumns> index;
     index.fill(-1);

@@ -82,7 +82,7 @@ struct ImuRecording {
 /// - a time that goes backwards (repeated times are allowed: some loggers repeat a timestamp).
 /// So every sample it returns is finite and within those bounds, in time order. Memory: the text
 /// is scanned once before parsing to size the vectors exactly; beyond the result, it allocates
-/// one vector of at most kMaxCsvLineBytes / 2 + 1 cells.
+/// one vector of at most kMaxCsvLineBytes + 1 cell views, reused for every row.
 ImuRecording parse_imu_csv(std::string_view text, std::size_t max_rows = kMaxImuCsvRows);
 
 }  // namespace reckon
