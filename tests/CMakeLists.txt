@@ -46,6 +46,7 @@ add_executable(reckon_gateway_tests
   gateway/ingest_test.cpp
   gateway/key_directory_test.cpp
   gateway/receipt_window_test.cpp
+  gateway/recording_input_test.cpp
   gateway/router_test.cpp
   gateway/serve_command_test.cpp
   gateway/simulate_command_test.cpp
