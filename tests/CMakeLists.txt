@@ -15,6 +15,7 @@ add_executable(reckon_common_tests
   common/estimator_properties_test.cpp
   common/experiment_study_test.cpp
   common/host_port_test.cpp
+  common/imu_csv_test.cpp
   common/json_fields_test.cpp
   common/madgwick_test.cpp
   common/nav_pipelines_test.cpp
@@ -45,6 +46,7 @@ add_executable(reckon_gateway_tests
   gateway/ingest_test.cpp
   gateway/key_directory_test.cpp
   gateway/receipt_window_test.cpp
+  gateway/recording_input_test.cpp
   gateway/router_test.cpp
   gateway/serve_command_test.cpp
   gateway/simulate_command_test.cpp

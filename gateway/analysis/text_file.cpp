@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -32,12 +33,18 @@ std::string read_text_file(const std::filesystem::path& file, std::size_t max_by
     gzbuffer(in.get(), 256 * 1024);
     std::string text;
     constexpr std::size_t kChunk = 256 * 1024;
+    // A regular file's size is the best first guess (a gzip file's text is larger still).
+    const auto on_disk = std::filesystem::is_regular_file(file, ec) ? std::filesystem::file_size(file, ec) : 0;
+    text.reserve(std::min<std::size_t>(ec ? 0 : on_disk, max_bytes) + kChunk);
     for (;;) {
         const std::size_t have = text.size();
         if (have > max_bytes) {
             throw std::runtime_error(file.string() + ": more than " + describe_limit(max_bytes) +
                                      " of text (the most a file may hold)");
         }
+        // Grow by doubling, but never past the limit and one chunk: std::string's own growth
+        // would take the buffer to twice the limit before the check above refuses the file.
+        if (text.capacity() < have + kChunk) text.reserve(std::min(2 * text.capacity(), max_bytes + kChunk));
         text.resize(have + kChunk);
         const int n = gzread(in.get(), text.data() + have, static_cast<unsigned>(kChunk));
         if (n < 0) {

@@ -67,3 +67,5 @@ endfunction()
 # through the router (and the static files); see the targets' heads for their invariants.
 reckon_add_fuzz_target(NAME gateway_router_fuzz SOURCES gateway_router_fuzz.cpp LIBS reckon_gateway_lib RUNS 20000)
 reckon_add_fuzz_target(NAME node_router_fuzz SOURCES node_router_fuzz.cpp LIBS reckon_node_lib RUNS 20000)
+# parse_imu_csv: the recordings `fuse`, `navigate`, `analyze` and `calibrate` read.
+reckon_add_fuzz_target(NAME imu_csv_fuzz SOURCES imu_csv_fuzz.cpp LIBS reckon_common RUNS 20000)
