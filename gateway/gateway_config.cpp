@@ -3,24 +3,34 @@
 #include "common/config/json_fields.hpp"
 
 #include <fstream>
-#include <sstream>
 
 namespace reckon::gateway {
 
 GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConfig c) {
-    std::ifstream in(file);
-    if (!in) throw ConfigError("config file " + file.string() + ": cannot be read");
-    std::stringstream text;
-    text << in.rdbuf();
     const std::string where = "config file " + file.string();
-    const nlohmann::json j = parse_json_config(text.str(), where);
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw ConfigError(where + ": cannot be read");
+    // At most one byte more than allowed: a device such as /dev/zero, or a runaway file, is
+    // refused without reading it all.
+    std::string text(kMaxConfigFileBytes + 1, '\0');
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
+    if (in.bad()) throw ConfigError(where + ": cannot be read");
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxConfigFileBytes) {
+        throw ConfigError(where + ": larger than " + std::to_string(kMaxConfigFileBytes) + " bytes, not a config file");
+    }
+    return parse_gateway_config(text, where, std::move(c));
+}
+
+GatewayConfig parse_gateway_config(std::string_view text, const std::string& where, GatewayConfig c) {
+    const nlohmann::json j = parse_json_config(text, where);
     const JsonFields f(j, where);
     f.allow_only({"http", "air", "radio", "spi", "gpiochip", "radio_reset", "radio_dio0", "db", "web", "keys", "ws_queue_limit"},
                  kLoraKeys);
     auto host_port = [&](const char* key) {
         const std::string text_value = f.string(key);
         const auto hp = parse_host_port(text_value);
-        if (!hp) throw ConfigError(where + ": key '" + key + "': '" + text_value + "' is not HOST:PORT");
+        if (!hp) throw ConfigError(where + ": key '" + key + "': '" + message_excerpt(text_value) + "' is not HOST:PORT");
         return *hp;
     };
     if (f.has("http")) c.http = host_port("http");
@@ -28,8 +38,8 @@ GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConf
     if (f.has("radio")) c.radio = f.string("radio");
     if (f.has("spi")) c.spi = f.string("spi");
     if (f.has("gpiochip")) c.gpiochip = f.string("gpiochip");
-    if (f.has("radio_reset")) c.radio_reset = static_cast<int>(f.integer("radio_reset"));
-    if (f.has("radio_dio0")) c.radio_dio0 = static_cast<int>(f.integer("radio_dio0"));
+    if (f.has("radio_reset")) c.radio_reset = f.int_integer("radio_reset");
+    if (f.has("radio_dio0")) c.radio_dio0 = f.int_integer("radio_dio0");
     read_lora_settings(f, c.lora);
     if (f.has("db")) c.db = f.string("db");
     if (f.has("web")) c.web = f.string("web");

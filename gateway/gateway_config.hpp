@@ -3,7 +3,10 @@
 #include "common/config/host_port.hpp"
 #include "common/config/lora_settings.hpp"
 
+#include <cstddef>
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 namespace reckon::gateway {
 
@@ -29,10 +32,18 @@ struct GatewayConfig {
     int ws_queue_limit = 512;
 };
 
+/// A config file is a short JSON object; anything larger is refused unread.
+inline constexpr std::size_t kMaxConfigFileBytes = std::size_t{1} << 20;
+
 /// Reads a JSON config file (keys: http, air, radio, spi, gpiochip, radio_reset, radio_dio0, the
 /// LoRa keys of LoraSettings, db, web, keys, ws_queue_limit) over `base`; throws
-/// ConfigError naming the file and key.
+/// ConfigError naming the file and key (parse_gateway_config), or the file when it cannot be
+/// read or holds more than kMaxConfigFileBytes.
 GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConfig base);
+
+/// The parse of load_gateway_config, from the file's text; `where` names the source in messages
+/// ("config file gw.json"). Whatever the text, it returns or throws ConfigError, nothing else.
+GatewayConfig parse_gateway_config(std::string_view text, const std::string& where, GatewayConfig base);
 
 /// Checks the combination; throws ConfigError naming the flag and config key.
 void validate(const GatewayConfig& c);

@@ -14,26 +14,36 @@
 #include <cmath>
 
 #include <fstream>
-#include <sstream>
 
 namespace reckon::node {
 namespace {
 
 HostPort host_port(const std::string& text, const std::string& what) {
     const auto hp = parse_host_port(text);
-    if (!hp) throw ConfigError(what + ": '" + text + "' is not HOST:PORT");
+    if (!hp) throw ConfigError(what + ": '" + message_excerpt(text) + "' is not HOST:PORT");
     return *hp;
 }
 
 }  // namespace
 
 NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig c) {
-    std::ifstream in(file);
-    if (!in) throw ConfigError("config file " + file.string() + ": cannot be read");
-    std::stringstream text;
-    text << in.rdbuf();
     const std::string where = "config file " + file.string();
-    const nlohmann::json j = parse_json_config(text.str(), where);
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw ConfigError(where + ": cannot be read");
+    // At most one byte more than allowed: a device such as /dev/zero, or a runaway file, is
+    // refused without reading it all.
+    std::string text(kMaxNodeConfigFileBytes + 1, '\0');
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
+    if (in.bad()) throw ConfigError(where + ": cannot be read");
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxNodeConfigFileBytes) {
+        throw ConfigError(where + ": larger than " + std::to_string(kMaxNodeConfigFileBytes) + " bytes, not a config file");
+    }
+    return parse_node_config(text, where, std::move(c));
+}
+
+NodeConfig parse_node_config(std::string_view text, const std::string& where, NodeConfig c) {
+    const nlohmann::json j = parse_json_config(text, where);
     const JsonFields f(j, where);
     f.allow_only({"node_id", "air", "imu", "i2c", "gpiochip", "imu_int", "radio", "spi", "radio_reset", "radio_dio0",
                   "http", "token", "rate_hz", "fix_rate_hz", "log_dir", "seed", "algorithm", "nav", "vehicle",
@@ -50,11 +60,11 @@ NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig c) {
     if (f.has("imu")) c.imu = f.string("imu");
     if (f.has("i2c")) c.i2c = f.string("i2c");
     if (f.has("gpiochip")) c.gpiochip = f.string("gpiochip");
-    if (f.has("imu_int")) c.imu_int = static_cast<int>(f.integer("imu_int"));
+    if (f.has("imu_int")) c.imu_int = f.int_integer("imu_int");
     if (f.has("radio")) c.radio = f.string("radio");
     if (f.has("spi")) c.spi = f.string("spi");
-    if (f.has("radio_reset")) c.radio_reset = static_cast<int>(f.integer("radio_reset"));
-    if (f.has("radio_dio0")) c.radio_dio0 = static_cast<int>(f.integer("radio_dio0"));
+    if (f.has("radio_reset")) c.radio_reset = f.int_integer("radio_reset");
+    if (f.has("radio_dio0")) c.radio_dio0 = f.int_integer("radio_dio0");
     read_lora_settings(f, c.lora);
     if (f.has("token")) c.token = f.string("token");
     if (f.has("rate_hz")) c.rate_hz = f.number("rate_hz");

@@ -4,9 +4,11 @@
 #include "common/config/lora_settings.hpp"
 #include "common/fusion/default_estimator.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 namespace reckon::node {
 
@@ -50,11 +52,20 @@ struct NodeConfig {
     std::filesystem::path effective_state_dir() const { return state_dir.empty() ? log_dir : state_dir; }
 };
 
+/// A config file is a short JSON object; anything larger is refused unread.
+inline constexpr std::size_t kMaxNodeConfigFileBytes = std::size_t{1} << 20;
+
 /// Reads a JSON config file (keys: node_id, air, imu, i2c, gpiochip, imu_int, radio, spi,
 /// radio_reset, radio_dio0, the LoRa keys of LoraSettings, http, token, rate_hz, fix_rate_hz,
 /// log_dir, seed, algorithm, nav, vehicle, mounting, calibration, use_mag, key, state_dir, region,
-/// status_interval_s, queue_limit) over `base`. Throws ConfigError naming the file and key.
+/// status_interval_s, queue_limit) over `base`. Throws ConfigError naming the file and key
+/// (parse_node_config), or the file when it cannot be read or holds more than
+/// kMaxNodeConfigFileBytes.
 NodeConfig load_node_config(const std::filesystem::path& file, NodeConfig base);
+
+/// The parse of load_node_config, from the file's text; `where` names the source in messages
+/// ("config file node.json"). Whatever the text, it returns or throws ConfigError, nothing else.
+NodeConfig parse_node_config(std::string_view text, const std::string& where, NodeConfig base);
 
 /// Checks ranges and combinations; throws ConfigError naming the flag and its config key.
 void validate(const NodeConfig& c);

@@ -9,11 +9,11 @@ namespace reckon {
 
 void read_lora_settings(const JsonFields& f, LoraSettings& s) {
     if (f.has("frequency_hz")) s.frequency_hz = f.number("frequency_hz");
-    if (f.has("spreading_factor")) s.spreading_factor = static_cast<int>(f.integer("spreading_factor"));
+    if (f.has("spreading_factor")) s.spreading_factor = f.int_integer("spreading_factor");
     if (f.has("bandwidth_hz")) s.bandwidth_hz = f.number("bandwidth_hz");
-    if (f.has("coding_rate")) s.coding_rate_denominator = static_cast<int>(f.integer("coding_rate"));
-    if (f.has("tx_power_dbm")) s.tx_power_dbm = static_cast<int>(f.integer("tx_power_dbm"));
-    if (f.has("sync_word")) s.sync_word = static_cast<int>(f.integer("sync_word"));
+    if (f.has("coding_rate")) s.coding_rate_denominator = f.int_integer("coding_rate");
+    if (f.has("tx_power_dbm")) s.tx_power_dbm = f.int_integer("tx_power_dbm");
+    if (f.has("sync_word")) s.sync_word = f.int_integer("sync_word");
 }
 
 void validate(const LoraSettings& s) {

@@ -1,5 +1,7 @@
 #include "common/wire/key_file.hpp"
 
+#include "common/config/json_fields.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -43,14 +45,18 @@ std::optional<AesKey> key_from_hex(std::string_view hex) noexcept {
 NodeKey parse_key_file(std::string_view text) {
     nlohmann::json j;
     try {
-        j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error&) {
-        throw KeyFileError("key file is not JSON");  // the parser's message may quote key bytes
+        j = parse_json_unique_keys(text);
+    } catch (const nlohmann::json::exception&) {
+        // Not JSON, or a number beyond a double (1e400: out_of_range). The parser's own message
+        // may quote key bytes, so it is not passed on.
+        throw KeyFileError("key file is not JSON");
+    } catch (const JsonStructureError& e) {
+        throw KeyFileError(std::string("key file: ") + e.what());  // a repeated field, or nesting
     }
     if (!j.is_object()) throw KeyFileError("key file must be a JSON object");
     for (const auto& [name, value] : j.items()) {
         if (name != "format" && name != "node_id" && name != "key")
-            throw KeyFileError("key file: unknown field \"" + name + "\" (expected format, node_id, key)");
+            throw KeyFileError("key file: unknown field \"" + message_excerpt(name) + "\" (expected format, node_id, key)");
     }
     if (!j.contains("format") || !j["format"].is_string() || j["format"].get<std::string>() != kFormat)
         throw KeyFileError("key file: \"format\" must be \"reckon-node-key\"");

@@ -62,3 +62,7 @@ function(reckon_add_fuzz_target)
   add_test(NAME fuzz.${F_NAME} COMMAND ${command})
   set_tests_properties(fuzz.${F_NAME} PROPERTIES TIMEOUT 180 LABELS fuzz)
 endfunction()
+
+# The config and key-file parsers (issue 12): hostile text gives a result or the documented error.
+reckon_add_fuzz_target(NAME config_json_fuzz SOURCES config_json_fuzz.cpp LIBS reckon_gateway_lib reckon_node_lib RUNS 20000)
+reckon_add_fuzz_target(NAME key_file_fuzz SOURCES key_file_fuzz.cpp LIBS reckon_gateway_lib reckon_node_lib RUNS 20000)

@@ -170,6 +170,35 @@ TEST_F(NodeConfigTest, BadWireV1ValuesNameTheirKey) {
     EXPECT_NE(error_of(R"({"state_dir": true})").find("'state_dir'"), std::string::npos);
 }
 
+TEST_F(NodeConfigTest, HostileTextIsAConfigErrorNamingTheSourceAndKey) {
+    // Each of these once escaped as nlohmann's own exception, or was silently taken.
+    const auto parse_error = [](const std::string& text) -> std::string {
+        try {
+            parse_node_config(text, "config file n.json", NodeConfig{});
+        } catch (const ConfigError& e) {
+            return e.what();
+        }
+        return "";
+    };
+    EXPECT_NE(parse_error(R"({"rate_hz": 1e400})").find("config file n.json: a number is out of range"), std::string::npos);
+    EXPECT_NE(parse_error(R"({"node_id": 3, "node_id": 4})").find("key 'node_id' appears twice"), std::string::npos);
+    EXPECT_NE(parse_error(std::string(100000, '[') + std::string(100000, ']')).find("nested deeper than"), std::string::npos);
+    EXPECT_NE(parse_error("{\"token\": \"\xff\"}").find("not valid JSON"), std::string::npos);
+    EXPECT_NE(parse_error(R"({"radio_dio0": 4294967321})").find("'radio_dio0' must be an integer in"), std::string::npos);
+    EXPECT_NE(parse_error(R"({"seed": 18446744073709551615})").find("'seed'"), std::string::npos);
+    EXPECT_NE(parse_error(R"({"key": "k.json\u0000x"})").find("'key' must be a string without NUL"), std::string::npos);
+    const std::string long_key = parse_error("{\"" + std::string(100000, 'k') + "\": 1}");
+    EXPECT_NE(long_key.find("unknown key 'kkkk"), std::string::npos);
+    EXPECT_LT(long_key.size(), 200u);
+    EXPECT_EQ(parse_error(R"({"node_id": 3})"), "");
+}
+
+TEST_F(NodeConfigTest, AFileLargerThanAConfigIsRefusedUnread) {
+    std::string text = "{\"token\": \"" + std::string(kMaxNodeConfigFileBytes, 'a') + "\"}";
+    EXPECT_NE(error_of(text).find("larger than"), std::string::npos);
+    EXPECT_NE(error_of(text).find(file_.string()), std::string::npos);
+}
+
 TEST_F(NodeConfigTest, MissingFileIsAnError) {
     EXPECT_THROW(load_node_config("/nonexistent/reckon.json", NodeConfig{}), ConfigError);
 }

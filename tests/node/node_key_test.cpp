@@ -68,6 +68,23 @@ TEST(NodeKey, RefusesAnotherNodesKey) {
     EXPECT_EQ(e.find(kKeyHex), std::string::npos) << e;
 }
 
+TEST(NodeKey, RefusesHostileFilesAsConfigErrors) {
+    const testing::TempDir dir("reckon-key");
+    const auto file = dir / "k.json";
+    const auto write = [&](const std::string& text) {
+        std::ofstream(file, std::ios::binary | std::ios::trunc) << text;
+        fs::permissions(file, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
+    };
+    // Before: nlohmann's out_of_range, not the ConfigError the node reports and exits 2 on.
+    write(R"({"format":"reckon-node-key","node_id":1e400,"key":")" + kKeyHex + "\"}");
+    EXPECT_NE(error_of(file).find("not JSON"), std::string::npos);
+    write(R"({"format":"reckon-node-key","node_id":5,"node_id":6,"key":")" + kKeyHex + "\"}");
+    EXPECT_NE(error_of(file).find("appears twice"), std::string::npos);
+    // Before: read whole, whatever its size.
+    write(std::string(100000, ' '));
+    EXPECT_NE(error_of(file).find("larger than 4096 bytes"), std::string::npos);
+}
+
 TEST(NodeKey, RefusesABrokenFileWithoutQuotingIt) {
     const testing::TempDir dir("reckon-key");
     const auto file = dir / "k.json";

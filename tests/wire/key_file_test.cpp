@@ -53,6 +53,30 @@ TEST(KeyFile, MessagesNeverContainTheKey) {
     }
 }
 
+TEST(KeyFile, HostileTextIsAKeyFileErrorNeverAnotherException) {
+    const std::string key = R"("key":"a1b2c3d4e5f60718293a4b5c6d7e8f90")";
+    // Before: 1e400 threw nlohmann's out_of_range, past every handler that expects KeyFileError.
+    EXPECT_THROW(parse_key_file(R"({"format":"reckon-node-key","node_id":1e400,)" + key + "}"), KeyFileError);
+    // Before: the second node_id silently won.
+    try {
+        parse_key_file(R"({"format":"reckon-node-key","node_id":2,"node_id":3,)" + key + "}");
+        FAIL() << "a repeated field was accepted";
+    } catch (const KeyFileError& e) {
+        EXPECT_NE(std::string(e.what()).find("'node_id' appears twice"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find("a1b2c3"), std::string::npos);
+    }
+    EXPECT_THROW(parse_key_file(std::string(10000, '[') + std::string(10000, ']')), KeyFileError);
+    EXPECT_THROW(parse_key_file("{\"format\":\"reckon-node-key\xff\",\"node_id\":2," + key + "}"), KeyFileError);
+    EXPECT_THROW(parse_key_file(R"({"format":"reckon-node-key","node_id":18446744073709551615,)" + key + "}"), KeyFileError);
+    // An unknown field's name is quoted short and escaped.
+    try {
+        parse_key_file("{\"" + std::string(5000, 'x') + "\\u001b\": 1}");
+        FAIL();
+    } catch (const KeyFileError& e) {
+        EXPECT_LT(std::string(e.what()).size(), 200u) << e.what();
+    }
+}
+
 TEST(KeyFile, OnlyOwnerOnlyPermissionsPass) {
     using std::filesystem::perms;
     EXPECT_FALSE(key_file_permission_problem(perms::owner_read | perms::owner_write));
