@@ -1,4 +1,4 @@
-add_library(reckon_gateway_store STATIC store/store.cpp)
+add_library(reckon_gateway_store STATIC store/database_file.cpp store/store.cpp)
 target_link_libraries(reckon_gateway_store PUBLIC reckon_common PRIVATE SQLite::SQLite3)
 reckon_set_warnings(reckon_gateway_store)
 

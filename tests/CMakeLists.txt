@@ -37,6 +37,7 @@ add_executable(reckon_gateway_tests
   gateway/analyze_command_test.cpp
   gateway/calibrate_command_test.cpp
   gateway/command_book_test.cpp
+  gateway/database_file_test.cpp
   gateway/fuse_command_test.cpp
   gateway/keygen_command_test.cpp
   gateway/gateway_app_test.cpp

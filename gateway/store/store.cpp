@@ -1,11 +1,20 @@
 #include "gateway/store/store.hpp"
 
+#include "gateway/store/database_file.hpp"
 #include "gateway/store/sqlite_statement.hpp"
 
 #include <sqlite3.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <array>
+#include <cerrno>
 #include <cstddef>
+#include <cstdio>
+#include <cstring>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -138,18 +147,62 @@ void exec(sqlite3* db, const std::filesystem::path& path, const std::string& sql
     }
 }
 
-/// Runs a statement that returns one row of one integer (PRAGMA user_version).
-std::int64_t query_int(sqlite3* db, const std::filesystem::path& path, std::string_view sql) {
-    const Statement st(db, path, sql);
-    Query q(st);
-    return q.step() ? q.int64(0) : 0;
+StoreError refused_error(const std::filesystem::path& path, const std::string& reason) {
+    return StoreError("database file '" + path.string() + "' " + reason +
+                      "; refusing to use it (it is left as it was)");
 }
 
-StoreError newer_schema_error(const std::filesystem::path& path, std::int64_t version) {
-    return StoreError("SQLite database '" + path.string() + "' has schema version " +
-                      std::to_string(version) +
-                      ", which was written by a newer Reckon (this build knows up to " +
-                      std::to_string(Store::kSchemaVersion) + "); refusing to open it");
+void remove_with_side_files(const std::string& file) noexcept {
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) ::unlink((file + suffix).c_str());
+}
+
+/// Moves `from` to `to` unless `to` exists (then false, errno EEXIST). Atomic where the file
+/// system can (renameat2 RENAME_NOREPLACE, else a hard link), else a check and a rename.
+bool rename_no_replace(const std::string& from, const std::string& to) {
+    if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) == 0) return true;
+    if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP && errno != EOPNOTSUPP) return false;
+    if (::link(from.c_str(), to.c_str()) == 0) {
+        ::unlink(from.c_str());
+        return true;
+    }
+    if (errno == EEXIST) return false;
+    struct stat st {};
+    if (::lstat(to.c_str(), &st) == 0) {
+        errno = EEXIST;
+        return false;
+    }
+    return ::rename(from.c_str(), to.c_str()) == 0;
+}
+
+/// Creates a new, fully migrated database at `path` (which does not exist): built under a
+/// temporary name beside it and moved into place only when complete, so that a crash or a
+/// failure (a full disk) never leaves a half-made database under the name, nor any file.
+void create_database(const std::filesystem::path& path) {
+    std::random_device rd;
+    char suffix[32];
+    std::snprintf(suffix, sizeof suffix, ".new-%ld-%08x", static_cast<long>(::getpid()), rd());
+    const std::string temp = path.string() + suffix;
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOCTTY, 0644);
+    if (fd < 0) {
+        throw StoreError("SQLite database '" + path.string() + "': cannot create: " + std::strerror(errno));
+    }
+    ::close(fd);
+    try {
+        Store fresh(temp);  // an empty file: migrated to the current schema, then closed
+    } catch (const StoreError& e) {
+        remove_with_side_files(temp);
+        throw StoreError("SQLite database '" + path.string() + "': cannot create: " + e.what());
+    } catch (...) {
+        remove_with_side_files(temp);
+        throw;
+    }
+    if (!rename_no_replace(temp, path.string())) {
+        const int err = errno;
+        remove_with_side_files(temp);
+        throw StoreError("SQLite database '" + path.string() + "': cannot create: " +
+                         (err == EEXIST ? std::string("another process created it meanwhile; start again")
+                                        : std::string(std::strerror(err))));
+    }
 }
 
 }  // namespace
@@ -228,10 +281,16 @@ struct Store::Statements {
 };
 
 Store::Store(const std::filesystem::path& path) : path_(path) {
-    // No SQLITE_OPEN_URI etc.: the path is a plain file name. open_v2 is lazy, it does not read
-    // the file yet, so a non-database only shows up at the first query below.
-    const int rc = sqlite3_open_v2(path_.string().c_str(), &db_,
-                                   SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+    // Look before touching: only a missing file, an empty one or a Reckon database is opened for
+    // writing; anything else is refused here, by a read-only look that writes nothing.
+    const DatabaseFileKind found = inspect_database_file(path_);
+    if (found.kind == DatabaseFileKind::Kind::refused) throw refused_error(path_, found.reason);
+    if (found.kind == DatabaseFileKind::Kind::missing) create_database(path_);
+    // No SQLITE_OPEN_CREATE: the file is there now, and if it vanished since, that is an error,
+    // not a reason to make an empty one. No SQLITE_OPEN_URI: the path is a plain file name, and
+    // a file named ":memory:" is opened as one, not as SQLite's in-memory database.
+    const std::string name = path_ == ":memory:" ? "./:memory:" : path_.string();
+    const int rc = sqlite3_open_v2(name.c_str(), &db_, SQLITE_OPEN_READWRITE, nullptr);
     if (rc != SQLITE_OK) {
         // open_v2 usually hands out a handle even on failure; it carries the message and must
         // still be closed. Without one (out of memory) fall back to the generic text.
@@ -258,50 +317,52 @@ void Store::open_and_migrate() {
     if (sqlite3_busy_timeout(db_, 5000) != SQLITE_OK) {
         throw sqlite_error(db_, path_, "cannot set busy timeout");
     }
+    // Until the file is known to be ours, closing this connection must not checkpoint a
+    // write-ahead log into it.
+    sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
 
-    // Read the version before changing anything about the file: this is the first statement
-    // that reads it, so a non-database fails here ("file is not a database") with the file
-    // untouched, and a newer Reckon's database is refused before we switch its journal mode.
-    const std::int64_t version = query_int(db_, path_, "PRAGMA user_version");
-    if (version > kSchemaVersion) throw newer_schema_error(path_, version);
+    // One transaction for the check and all steps: a crash midway leaves the old version, not
+    // half a schema. The schema is classified again under the write lock, before anything is
+    // written: another process may have changed the file since inspect_database_file looked.
+    // The journal mode is switched only after this, so a refused or failed file keeps its own.
+    exec(db_, path_, "BEGIN IMMEDIATE");
+    try {
+        const DatabaseFileKind locked = classify_schema(db_);
+        if (locked.kind != DatabaseFileKind::Kind::reckon) throw refused_error(path_, locked.reason);
+        for (std::int64_t v = locked.schema_version; v < kSchemaVersion; ++v) {
+            exec(db_, path_, std::string(kMigrations[static_cast<std::size_t>(v)]));
+        }
+        if (locked.schema_version < kSchemaVersion) {
+            exec(db_, path_, "PRAGMA user_version=" + std::to_string(kSchemaVersion));
+        }
+        // Databases from before the application id get it now: they are recognised ours.
+        if (locked.application_id != kReckonApplicationId) {
+            exec(db_, path_, "PRAGMA application_id=" + std::to_string(kReckonApplicationId));
+        }
+        exec(db_, path_, "COMMIT");
+    } catch (...) {
+        if (sqlite3_get_autocommit(db_) == 0) {
+            sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+        }
+        throw;
+    }
+    sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 0, nullptr);
 
     {
         // journal_mode answers with the mode now in effect; SQLite silently keeps the old one
-        // when WAL is impossible (e.g. no shared memory), so check. ":memory:" databases can
-        // only ever be "memory".
+        // when WAL is impossible (e.g. no shared memory), so check.
         const Statement st(db_, path_, "PRAGMA journal_mode=WAL");
         Query q(st);
         const std::string mode = q.step() ? q.text(0) : std::string();
-        if (mode != "wal" && mode != "memory") {
+        if (mode != "wal") {
             throw StoreError("SQLite database '" + path_.string() +
                              "': cannot switch to WAL journal mode (got '" + mode + "')");
         }
     }
     // Both are per-connection settings, and foreign_keys is a no-op inside a transaction, so
-    // they go here, before any BEGIN.
+    // they go here, outside one.
     exec(db_, path_, "PRAGMA synchronous=NORMAL");
     exec(db_, path_, "PRAGMA foreign_keys=ON");
-
-    if (version < kSchemaVersion) {
-        // One transaction for all steps: a crash midway leaves the old version, not half a
-        // schema. Re-read the version under the write lock, since another gateway process may
-        // have migrated the file between our first read and BEGIN IMMEDIATE.
-        exec(db_, path_, "BEGIN IMMEDIATE");
-        try {
-            const std::int64_t locked = query_int(db_, path_, "PRAGMA user_version");
-            if (locked > kSchemaVersion) throw newer_schema_error(path_, locked);
-            for (std::int64_t v = locked; v < kSchemaVersion; ++v) {
-                exec(db_, path_, std::string(kMigrations[static_cast<std::size_t>(v)]));
-            }
-            exec(db_, path_, "PRAGMA user_version=" + std::to_string(kSchemaVersion));
-            exec(db_, path_, "COMMIT");
-        } catch (...) {
-            if (sqlite3_get_autocommit(db_) == 0) {
-                sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-            }
-            throw;
-        }
-    }
 
     // Prepared after the migration: preparing needs the tables to exist.
     stmts_ = std::make_unique<Statements>(db_, path_);

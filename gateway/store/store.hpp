@@ -62,7 +62,11 @@ struct BatchResult {
 /// the writer.
 class Store {
 public:
-    /// Opens (creating if needed) and migrates the database at `path` (PRAGMA user_version).
+    /// Opens and migrates (PRAGMA user_version) the Reckon database at `path`, or creates it
+    /// when nothing is there (complete or not at all: built under a temporary name beside it).
+    /// Anything else at `path` (inspect_database_file: a file that is not SQLite, another
+    /// program's database, a newer Reckon's) throws StoreError naming the file and what it is,
+    /// and is left byte for byte as it was, with no side file created.
     explicit Store(const std::filesystem::path& path);
     ~Store();
     Store(const Store&) = delete;
