@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <map>
@@ -67,9 +68,20 @@ std::string read_key_file(const fs::path& file) {
     return text;
 }
 
+/// Why an entry whose name does not end in ".json" is not read.
+std::string why_not_a_key_file(const fs::directory_entry& e) {
+    std::error_code ec;
+    if (e.is_directory(ec)) return "a directory, not a key file";
+    std::string ext = e.path().extension().string();
+    std::string lower = ext;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (lower == ".json") return "its name ends in '" + ext + "', and only names ending in '.json' (lower case) are read";
+    return "its name does not end in '.json'";
+}
+
 }  // namespace
 
-wire::v1::KeyTable load_key_directory(const fs::path& dir) {
+wire::v1::KeyTable load_key_directory(const fs::path& dir, std::vector<IgnoredKeyEntry>* ignored) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) {
         throw KeyDirectoryError("'" + dir.string() + "' is not a directory" + (ec ? ": " + ec.message() : ""));
@@ -77,12 +89,19 @@ wire::v1::KeyTable load_key_directory(const fs::path& dir) {
     std::vector<fs::path> files;
     fs::directory_iterator it(dir, ec);
     if (ec) throw KeyDirectoryError("'" + dir.string() + "': " + ec.message());
+    std::vector<IgnoredKeyEntry> skipped;
     for (const fs::directory_entry& e : it) {
-        if (e.path().extension() == ".json") files.push_back(e.path());
+        if (e.path().extension() == ".json") {
+            files.push_back(e.path());
+        } else {
+            skipped.push_back({e.path(), why_not_a_key_file(e)});
+        }
     }
-    // Sorted, so that which of two clashing files is named first does not depend on the file
-    // system's order.
+    // Sorted, so that which of two clashing files is named first (and the order of the
+    // warnings) does not depend on the file system's order.
     std::sort(files.begin(), files.end());
+    std::sort(skipped.begin(), skipped.end(), [](const auto& a, const auto& b) { return a.path < b.path; });
+    if (ignored != nullptr) *ignored = std::move(skipped);
 
     wire::v1::KeyTable table;
     std::map<std::uint16_t, fs::path> source;

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        return reckon::gateway::parse_error_status(app, e);
     }
     try {
         for (const auto& c : commands) {

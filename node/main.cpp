@@ -56,6 +56,18 @@ int run_node(const NodeConfig& c) {
     return 0;
 }
 
+/// As the gateway's: --help exits 0, every other parse error is a usage error, exit 2 (not
+/// CLI11's own 106 for a missing subcommand), with the usage when no subcommand was given.
+int parse_error_status(CLI::App& app, const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr && app.get_subcommands().empty()) {
+        std::cerr << e.what() << "\n\n" << app.help();
+        return 2;
+    }
+    app.exit(e);
+    return 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,7 +105,7 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        return parse_error_status(app, e);
     }
     try {
         if (run->parsed()) return run_node(reckon::node::merge_run_flags(*run, f));

@@ -4,15 +4,32 @@
 #include "gateway/gateway_app.hpp"
 #include "gateway/gateway_config.hpp"
 #include "gateway/key_directory.hpp"
+#include "gateway/store/database_file.hpp"
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 
 #include <csignal>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <system_error>
 #include <utility>
+#include <vector>
 
 namespace reckon::gateway {
+namespace {
+
+/// Removes a database file and its side files; true when the database itself was there.
+bool remove_database_file(const std::filesystem::path& db) {
+    std::error_code ec;
+    const bool removed = std::filesystem::remove(db, ec);
+    for (const char* suffix : {"-wal", "-shm", "-journal"}) std::filesystem::remove(db.string() + suffix, ec);
+    return removed;
+}
+
+}  // namespace
+
 ServeCommand::ServeCommand(CLI::App& app)
     : sub_(app.add_subcommand("serve", "receive fixes from the air, store them, serve the dashboard")) {
     sub_->add_option("--config", config_, "JSON config file; flags override its keys")->check(CLI::ExistingFile);
@@ -75,11 +92,16 @@ int ServeCommand::run() {
         std::cerr << "reckon-gateway: warning: no --keys directory (config: keys): every frame will be rejected as "
                      "unknown_node; make node keys with `reckon-gateway keygen --node-id N --output DIR/nodeN.json`\n";
     } else {
+        std::vector<IgnoredKeyEntry> ignored;
         try {
-            keys = load_key_directory(c.keys);
+            keys = load_key_directory(c.keys, &ignored);
         } catch (const KeyDirectoryError& e) {
             std::cerr << "reckon-gateway: --keys (keys): " << e.what() << "\n";
             return 2;
+        }
+        for (const IgnoredKeyEntry& e : ignored) {
+            std::cerr << "reckon-gateway: warning: --keys (keys): ignoring '" << e.path.string() << "': " << e.why
+                      << "; a node whose key is only there is rejected as unknown_node\n";
         }
         if (keys.empty()) {
             std::cerr << "reckon-gateway: warning: --keys (keys) '" << c.keys.string()
@@ -92,20 +114,34 @@ int ServeCommand::run() {
         }
     }
 
+    // Whether this run makes the database: if start-up then fails (a port in use, no radio),
+    // the file it made is removed again rather than left behind half-used.
+    const bool creates_db = inspect_database_file(c.db).kind == DatabaseFileKind::Kind::missing;
+
     boost::asio::io_context io;
     // Handle SIGINT/SIGTERM before announcing readiness: a supervisor that stops us as soon as it
     // reads the line below must get a clean shutdown, not the default kill.
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
     signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
-    GatewayApp app(io, c, std::move(keys));
-    app.start();
-    const auto http = app.http_endpoint();
+    std::optional<GatewayApp> app;
+    try {
+        app.emplace(io, c, std::move(keys));  // opens (or refuses) the database
+        app->start();                         // binds --http, opens the radio
+    } catch (const std::exception& e) {
+        app.reset();  // closes the database before its file may be removed
+        std::cerr << "reckon-gateway: " << e.what() << "\n";
+        if (creates_db && remove_database_file(c.db)) {
+            std::cerr << "reckon-gateway: removed '" << c.db.string() << "', the database this run had created\n";
+        }
+        return 1;
+    }
+    const auto http = app->http_endpoint();
     std::cout << "reckon-gateway listening http=" << http.address().to_string() << ":" << http.port()
-              << " air=" << app.air_description() << "\n"
+              << " air=" << app->air_description() << "\n"
               << "dashboard: http://" << (http.address().is_unspecified() ? "127.0.0.1" : http.address().to_string())
               << ":" << http.port() << "/" << std::endl;
     io.run();
-    app.stop();
+    app->stop();
     std::cerr << "reckon-gateway: stopped\n";
     return 0;
 }

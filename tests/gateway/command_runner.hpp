@@ -1,6 +1,8 @@
 #pragma once
 // Runs one `reckon-gateway` subcommand in-process through its CLI11 definition, capturing what
 // it prints, so that the command tests exercise exactly the parsing and exit codes of main.
+#include "gateway/commands/command.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -30,7 +32,7 @@ Outcome run_command(const char* name, std::vector<std::string> args) {
         app.parse(args);
         status = cmd.run();
     } catch (const CLI::ParseError& e) {
-        status = app.exit(e, err, err);
+        status = parse_error_status(app, e, err, err);
     }
     std::cout.rdbuf(old_out);
     std::cerr.rdbuf(old_err);

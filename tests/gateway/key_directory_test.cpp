@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace reckon::gateway {
 namespace {
@@ -44,6 +45,33 @@ TEST(KeyDirectory, LoadsEveryJsonKeyFileAndIgnoresOtherNames) {
     EXPECT_EQ(wire::key_to_hex(table.at(1).key), kHexA);
     EXPECT_EQ(wire::key_to_hex(table.at(7).key), kHexB);
     EXPECT_FALSE(table.at(1).last_counter);
+}
+
+TEST(KeyDirectory, EntriesNotReadAreListedWithTheReason) {
+    testing::TempDir dir;
+    write(dir.path() / "node1.json", key_json(1, kHexA));
+    write(dir.path() / "node2.json.bak", key_json(2, kHexB));
+    write(dir.path() / "NODE3.JSON", key_json(3, kHexB));
+    fs::create_directory(dir.path() / "archive");
+    std::vector<IgnoredKeyEntry> ignored;
+    const auto table = load_key_directory(dir.path(), &ignored);
+    EXPECT_EQ(table.size(), 1u);
+    ASSERT_EQ(ignored.size(), 3u);
+    // In name order: "NODE3.JSON" < "archive" < "node2.json.bak".
+    EXPECT_EQ(ignored[0].path, dir.path() / "NODE3.JSON");
+    EXPECT_NE(ignored[0].why.find("'.JSON'"), std::string::npos) << ignored[0].why;
+    EXPECT_EQ(ignored[1].path, dir.path() / "archive");
+    EXPECT_NE(ignored[1].why.find("a directory"), std::string::npos) << ignored[1].why;
+    EXPECT_EQ(ignored[2].path, dir.path() / "node2.json.bak");
+    EXPECT_NE(ignored[2].why.find("does not end in '.json'"), std::string::npos) << ignored[2].why;
+}
+
+TEST(KeyDirectory, HostileKeyFilesAreRefusedByName) {
+    testing::TempDir dir;
+    write(dir.path() / "n.json", R"({"format":"reckon-node-key","node_id":1e400,"key":")" + std::string(kHexA) + "\"}");
+    EXPECT_NE(error_of(dir.path()).find("n.json"), std::string::npos);  // before: nlohmann's out_of_range
+    write(dir.path() / "n.json", std::string(5000, ' '));
+    EXPECT_NE(error_of(dir.path()).find("larger than 4096 bytes"), std::string::npos);
 }
 
 TEST(KeyDirectory, AnEmptyDirectoryGivesNoKeys) {
