@@ -6,6 +6,7 @@ add_executable(reckon_integration_tests
   air_relay.cpp
   http_client.cpp
   process.cpp
+  start_up_test.cpp
   system_test.cpp
 )
 target_link_libraries(reckon_integration_tests PRIVATE
