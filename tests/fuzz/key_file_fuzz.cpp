@@ -84,7 +84,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         std::abort();
     }
 
-    // The same text as a file, owner-only, through both loaders.
+    // The same text as a file, owner-only, through both loaders: for the first input and then
+    // every 16th, since a file round trip costs a thousand parses (a crash found on one input
+    // replays as a first input, so it reaches this part too).
+    static std::size_t calls = 0;
+    if (calls++ % 16 != 0) return 0;
     {
         std::ofstream out(disk.file, std::ios::binary | std::ios::trunc);
         out.write(text.data(), static_cast<std::streamsize>(text.size()));

@@ -147,7 +147,7 @@ TEST_F(StartUpTest, AnEndlessConfigDeviceIsRefusedWithoutReadingItAll) {
 }
 
 TEST_F(StartUpTest, AHostileNodeKeyFileIsRefusedNamingIt) {
-    for (const std::string text : {std::string(R"({"format":"reckon-node-key","node_id":1e400,"key":"00"})"),
+    for (const std::string& text : {std::string(R"({"format":"reckon-node-key","node_id":1e400,"key":"00"})"),
                                    std::string(R"({"format":"reckon-node-key","node_id":2,"node_id":3,"key":"000102030405060708090a0b0c0d0e0f"})"),
                                    std::string(1 << 20, ' ')}) {
         const fs::path key = path("node.json");
