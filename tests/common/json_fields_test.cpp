@@ -37,5 +37,24 @@ TEST(JsonFields, ErrorsNameSourceAndKey) {
               std::string::npos);
 }
 
+TEST(JsonFields, HostileTextAndValuesAreConfigErrors) {
+    EXPECT_NE(error_of([] { parse_json_config(R"({"a": 1e400})", "cfg"); }).find("cfg: a number is out of range"),
+              std::string::npos);
+    EXPECT_NE(error_of([] { parse_json_config(R"({"a": 1, "b": {"c": 1, "c": 2}})", "cfg"); }).find("key 'c' appears twice"),
+              std::string::npos);
+    EXPECT_EQ(error_of([] { parse_json_config(R"([{"c": 1}, {"c": 2}])", "cfg"); }), "");  // separate objects
+    EXPECT_NE(error_of([] { parse_json_config(std::string(33, '[') + std::string(33, ']'), "cfg"); }).find("deeper"),
+              std::string::npos);
+    EXPECT_EQ(error_of([] { parse_json_config(std::string(32, '[') + std::string(32, ']'), "cfg"); }), "");
+    const auto j = parse_json_config(R"({"big": 18446744073709551615, "wide": 4294967296, "nul": "a\u0000b"})", "cfg");
+    const JsonFields f(j, "cfg");
+    EXPECT_NE(error_of([&] { f.integer("big"); }).find("'big'"), std::string::npos);
+    EXPECT_NE(error_of([&] { f.int_integer("wide"); }).find("'wide' must be an integer in"), std::string::npos);
+    EXPECT_EQ(f.integer("wide", 0, 1LL << 40), 4294967296LL);
+    EXPECT_NE(error_of([&] { f.string("nul"); }).find("without NUL"), std::string::npos);
+    EXPECT_EQ(message_excerpt("a\x1b[2J", 64), "a\\x1B[2J");
+    EXPECT_EQ(message_excerpt(std::string(100, 'x'), 4), "xxxx...");
+}
+
 }  // namespace
 }  // namespace reckon

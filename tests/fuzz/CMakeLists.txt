@@ -69,3 +69,6 @@ reckon_add_fuzz_target(NAME gateway_router_fuzz SOURCES gateway_router_fuzz.cpp 
 reckon_add_fuzz_target(NAME node_router_fuzz SOURCES node_router_fuzz.cpp LIBS reckon_node_lib RUNS 20000)
 # parse_imu_csv: the recordings `fuse`, `navigate`, `analyze` and `calibrate` read.
 reckon_add_fuzz_target(NAME imu_csv_fuzz SOURCES imu_csv_fuzz.cpp LIBS reckon_common RUNS 20000)
+# The config and key-file parsers (issue 12): hostile text gives a result or the documented error.
+reckon_add_fuzz_target(NAME config_json_fuzz SOURCES config_json_fuzz.cpp LIBS reckon_gateway_lib reckon_node_lib RUNS 20000)
+reckon_add_fuzz_target(NAME key_file_fuzz SOURCES key_file_fuzz.cpp LIBS reckon_gateway_lib reckon_node_lib RUNS 20000)

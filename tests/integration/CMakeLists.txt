@@ -7,6 +7,7 @@ add_executable(reckon_integration_tests
   http_client.cpp
   http_hardening_test.cpp
   process.cpp
+  start_up_test.cpp
   system_test.cpp
 )
 target_link_libraries(reckon_integration_tests PRIVATE
