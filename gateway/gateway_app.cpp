@@ -29,11 +29,24 @@ GatewayApp::GatewayApp(asio::io_context& net, const GatewayConfig& config, wire:
       db_work_(asio::make_work_guard(db_io_)),
       store_(config.db),
       commands_(store_),
+      hub_(HubLimits{static_cast<std::size_t>(config.max_ws_clients), std::chrono::seconds(config.ws_idle_timeout_s)}),
       ingest_(store_, commands_, stats_, status_, std::move(keys)),
       router_(store_, commands_, stats_, status_,
               [this] {
                   const double up = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-                  return nlohmann::json{{"ws_clients", hub_.size()}, {"uptime_s", up}};
+                  const WebSocketCounters& ws = hub_.counters();
+                  nlohmann::json queues = nlohmann::json::array();
+                  for (const ClientQueueState& q : hub_.client_queues()) {
+                      queues.push_back({{"id", q.id}, {"queued", q.queued}, {"dropped", q.dropped}});
+                  }
+                  return nlohmann::json{{"ws_clients", hub_.size()},
+                                        {"uptime_s", up},
+                                        {"ws_max_clients", hub_.limits().max_clients},
+                                        {"ws_refused", ws.refused.load(std::memory_order_relaxed)},
+                                        {"ws_oversize_closed", ws.oversize_closed.load(std::memory_order_relaxed)},
+                                        {"ws_unresponsive_closed", ws.unresponsive_closed.load(std::memory_order_relaxed)},
+                                        {"ws_dropped", ws.dropped.load(std::memory_order_relaxed)},
+                                        {"ws_client_queues", std::move(queues)}};
               }),
       http_ctx_{hub_,
                 [this](HttpRequest req, std::function<void(HttpResponse)> done) {

@@ -15,7 +15,8 @@ GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConf
     const std::string where = "config file " + file.string();
     const nlohmann::json j = parse_json_config(text.str(), where);
     const JsonFields f(j, where);
-    f.allow_only({"http", "air", "radio", "spi", "gpiochip", "radio_reset", "radio_dio0", "db", "web", "keys", "ws_queue_limit"},
+    f.allow_only({"http", "air", "radio", "spi", "gpiochip", "radio_reset", "radio_dio0", "db", "web", "keys", "ws_queue_limit",
+                  "max_ws_clients", "ws_idle_timeout_s"},
                  kLoraKeys);
     auto host_port = [&](const char* key) {
         const std::string text_value = f.string(key);
@@ -38,6 +39,16 @@ GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConf
         const long long n = f.integer("ws_queue_limit");
         if (n < 1 || n > 100000) throw ConfigError(where + ": key 'ws_queue_limit' must be 1..100000");
         c.ws_queue_limit = static_cast<int>(n);
+    }
+    if (f.has("max_ws_clients")) {
+        const long long n = f.integer("max_ws_clients");
+        if (n < 1 || n > 100000) throw ConfigError(where + ": key 'max_ws_clients' must be 1..100000");
+        c.max_ws_clients = static_cast<int>(n);
+    }
+    if (f.has("ws_idle_timeout_s")) {
+        const long long n = f.integer("ws_idle_timeout_s");
+        if (n < 2 || n > 86400) throw ConfigError(where + ": key 'ws_idle_timeout_s' must be 2..86400");
+        c.ws_idle_timeout_s = static_cast<int>(n);
     }
     return c;
 }

@@ -27,10 +27,17 @@ struct GatewayConfig {
     /// Per WebSocket client: messages waiting beyond this drop the oldest (a slow tab never
     /// stalls ingest or grows memory).
     int ws_queue_limit = 512;
+    /// WebSocket clients connected (or in their handshake) at once; an upgrade past it is
+    /// refused with 503 (counted in /api/stats ws_refused).
+    int max_ws_clients = 64;
+    /// A WebSocket client that sends nothing is pinged after half of this, and closed if it has
+    /// not answered by the end (it stopped reading; ws_unresponsive_closed).
+    int ws_idle_timeout_s = 60;
 };
 
 /// Reads a JSON config file (keys: http, air, radio, spi, gpiochip, radio_reset, radio_dio0, the
-/// LoRa keys of LoraSettings, db, web, keys, ws_queue_limit) over `base`; throws
+/// LoRa keys of LoraSettings, db, web, keys, ws_queue_limit, max_ws_clients, ws_idle_timeout_s)
+/// over `base`; throws
 /// ConfigError naming the file and key.
 GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConfig base);
 

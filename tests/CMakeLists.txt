@@ -50,6 +50,7 @@ add_executable(reckon_gateway_tests
   gateway/simulate_command_test.cpp
   gateway/static_files_test.cpp
   gateway/store_test.cpp
+  gateway/websocket_session_test.cpp
 )
 target_link_libraries(reckon_gateway_tests PRIVATE reckon_gateway_lib SQLite::SQLite3 GTest::gtest_main)
 target_compile_definitions(reckon_gateway_tests PRIVATE RECKON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

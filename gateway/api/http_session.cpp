@@ -54,7 +54,20 @@ void HttpSession::on_read(beast::error_code ec) {
 
     if (beast::websocket::is_upgrade(req)) {
         if (target.substr(0, target.find('?')) != "/ws") return send(plain_error(req, http::status::not_found, "websocket is at /ws"));
-        std::make_shared<WebSocketSession>(stream_.release_socket(), ctx_.hub, ctx_.ws_queue_limit)->run(std::move(req));
+        // Every client costs a socket and a queue: past the limit the upgrade is refused before
+        // the handshake (clients still in one hold a place too).
+        auto ticket = ctx_.hub.admit();
+        if (!ticket) {
+            HttpResponse res = plain_error(req, http::status::service_unavailable,
+                                           "too many WebSocket clients (at most " +
+                                               std::to_string(ctx_.hub.limits().max_clients) + "); try again later");
+            res.set(http::field::retry_after, "10");
+            res.keep_alive(false);
+            return send(std::move(res));
+        }
+        std::make_shared<WebSocketSession>(stream_.release_socket(), std::move(*ticket), ctx_.ws_queue_limit,
+                                           ctx_.hub.limits().idle_timeout)
+            ->run(std::move(req));
         return;
     }
     if (target.substr(0, 5) == "/api/") {

@@ -36,6 +36,11 @@ ServeCommand::ServeCommand(CLI::App& app)
                      "without it every frame is rejected as unknown_node");
     sub_->add_option("--ws-queue-limit", ws_queue_limit_,
                      "messages a slow WebSocket client may have waiting (config: ws_queue_limit; default 512)");
+    sub_->add_option("--max-ws-clients", max_ws_clients_,
+                     "WebSocket clients at once; more are refused with 503 (config: max_ws_clients; default 64)");
+    sub_->add_option("--ws-idle-timeout", ws_idle_timeout_s_,
+                     "seconds after which a WebSocket client that answers no ping (it stopped reading) is closed; "
+                     "pinged at half of it (config: ws_idle_timeout_s; default 60)");
 }
 
 int ServeCommand::run() {
@@ -64,6 +69,14 @@ int ServeCommand::run() {
         if (sub_->count("--ws-queue-limit")) {
             if (ws_queue_limit_ < 1 || ws_queue_limit_ > 100000) throw ConfigError("--ws-queue-limit must be 1..100000");
             c.ws_queue_limit = ws_queue_limit_;
+        }
+        if (sub_->count("--max-ws-clients")) {
+            if (max_ws_clients_ < 1 || max_ws_clients_ > 100000) throw ConfigError("--max-ws-clients must be 1..100000");
+            c.max_ws_clients = max_ws_clients_;
+        }
+        if (sub_->count("--ws-idle-timeout")) {
+            if (ws_idle_timeout_s_ < 2 || ws_idle_timeout_s_ > 86400) throw ConfigError("--ws-idle-timeout must be 2..86400");
+            c.ws_idle_timeout_s = ws_idle_timeout_s_;
         }
         validate(c);
     } catch (const ConfigError& e) {

@@ -20,6 +20,8 @@ private:
     int reset_ = 0, dio0_ = 0, sf_ = 0, cr_ = 0, tx_power_ = 0, sync_word_ = 0;
     double frequency_hz_ = 0, bandwidth_hz_ = 0;
     int ws_queue_limit_ = 0;
+    int max_ws_clients_ = 0;
+    int ws_idle_timeout_s_ = 0;
 };
 
 }  // namespace reckon::gateway

@@ -57,6 +57,19 @@ TEST(GatewayConfig, BadRadioValuesNameTheirFlagAndKey) {
     EXPECT_NE(error_of(R"({"sync": 18})").find("unknown key 'sync'"), std::string::npos);
 }
 
+TEST(GatewayConfig, WebSocketBoundsReadTheirKeysAndRefuseOutOfRange) {
+    EXPECT_EQ(GatewayConfig{}.max_ws_clients, 64);
+    EXPECT_EQ(GatewayConfig{}.ws_idle_timeout_s, 60);
+    const auto file = write_temp(R"({"max_ws_clients": 5, "ws_idle_timeout_s": 30})");
+    const GatewayConfig c = load_gateway_config(file, GatewayConfig{});
+    std::filesystem::remove(file);
+    EXPECT_EQ(c.max_ws_clients, 5);
+    EXPECT_EQ(c.ws_idle_timeout_s, 30);
+    EXPECT_NE(error_of(R"({"max_ws_clients": 0})").find("'max_ws_clients' must be 1..100000"), std::string::npos);
+    EXPECT_NE(error_of(R"({"ws_idle_timeout_s": 1})").find("'ws_idle_timeout_s' must be 2..86400"), std::string::npos);
+    EXPECT_NE(error_of(R"({"max_ws_clients": "many"})").find("'max_ws_clients'"), std::string::npos);
+}
+
 TEST(GatewayConfig, KeysNamesADirectory) {
     const auto file = write_temp(R"({"keys": "/etc"})");
     const GatewayConfig c = load_gateway_config(file, GatewayConfig{});

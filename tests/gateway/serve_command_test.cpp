@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace reckon::gateway {
 namespace {
@@ -45,6 +48,19 @@ TEST_F(ServeKeysTest, AMissingDirectoryRefusesStart) {
     EXPECT_EQ(o.status, 2);
     EXPECT_NE(o.err.find("--keys (keys)"), std::string::npos) << o.err;
     EXPECT_NE(o.err.find("not a directory"), std::string::npos) << o.err;
+}
+
+TEST_F(ServeKeysTest, WebSocketBoundsOutOfRangeRefuseStartNamingTheFlag) {
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"--max-ws-clients", "0"}, {"--max-ws-clients", "100001"}, {"--ws-idle-timeout", "1"}};
+    for (const auto& [flag, value] : cases) {
+        const auto o = testing::run_command<ServeCommand>(
+            "serve", {"--web", RECKON_SOURCE_DIR "/web", "--db", (dir.path() / "gw.db").string(), "--http", "127.0.0.1:0",
+                      "--air", "127.0.0.1:0", flag, value});
+        EXPECT_EQ(o.status, 2) << flag << " " << value;
+        EXPECT_NE(o.err.find(flag + " must be"), std::string::npos) << o.err;
+        EXPECT_FALSE(fs::exists(dir.path() / "gw.db"));
+    }
 }
 
 }  // namespace
