@@ -40,6 +40,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <iterator>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -238,6 +239,22 @@ std::string vm_rss(pid_t pid) {
     return "?";
 }
 
+/// CPU time (user + system) the process has used so far, in seconds; NaN when unknown.
+double cpu_seconds(pid_t pid) {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto close = text.rfind(')');  // the command name may hold spaces
+    if (close == std::string::npos) return std::nan("");
+    std::istringstream fields(text.substr(close + 2));
+    std::string f;
+    double utime = 0, stime = 0;
+    for (int i = 3; i <= 15 && fields >> f; ++i) {
+        if (i == 14) utime = std::stod(f);
+        if (i == 15) stime = std::stod(f);
+    }
+    return (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
 int run(const Options& o) {
     std::optional<fs::path> tmp;
     std::unique_ptr<reckon::testing::Process> gateway;
@@ -252,6 +269,11 @@ int run(const Options& o) {
         std::vector<std::string> argv = {o.gateway_bin, "serve", "--http", "127.0.0.1:0", "--air", "127.0.0.1:0",
                                          "--db", (*tmp / "gw.db").string(), "--web", o.web_dir,
                                          "--keys", (*tmp / "keys").string()};
+        // Room for every client of the run, on a gateway that bounds them (issue 12 on).
+        const auto help = reckon::testing::run_to_completion({o.gateway_bin, "serve", "--help"}, *tmp / "help");
+        if (help.out.find("--max-ws-clients") != std::string::npos) {
+            argv.insert(argv.end(), {"--max-ws-clients", std::to_string(o.readers + o.idle)});
+        }
         argv.insert(argv.end(), o.gateway_args.begin(), o.gateway_args.end());
         gateway = std::make_unique<reckon::testing::Process>(argv, *tmp / "gateway");
         const auto line = gateway->wait_for_line("reckon-gateway listening", 10s);
@@ -306,9 +328,17 @@ int run(const Options& o) {
     const auto frame_period = std::chrono::duration<double>(per_frame / o.rate_per_s);
     const auto start = std::chrono::steady_clock::now();
     std::size_t frames = 0;
+    double cpu_at_measure = std::nan("");
+    double self_cpu_at_measure = std::nan("");
+    std::optional<std::chrono::steady_clock::time_point> measure_start;
     for (std::size_t first = 0; first < total_fixes; first += static_cast<std::size_t>(per_frame), ++frames) {
         std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                   frame_period * static_cast<double>(frames)));
+        if (!measure_start && first >= state.first_measured) {
+            measure_start = std::chrono::steady_clock::now();
+            if (gateway) cpu_at_measure = cpu_seconds(gateway->pid());
+            self_cpu_at_measure = cpu_seconds(::getpid());
+        }
         const auto& [node_id, key] = nodes[frames % nodes.size()];
         v1::PositionBatch b;
         b.track_id = 1;
@@ -335,6 +365,10 @@ int run(const Options& o) {
         }
     }
     state.end_measured = static_cast<std::uint32_t>(total_fixes);
+    const double measured_s =
+        measure_start ? std::chrono::duration<double>(std::chrono::steady_clock::now() - *measure_start).count() : 0.0;
+    const double gateway_cpu = gateway ? (cpu_seconds(gateway->pid()) - cpu_at_measure) / measured_s : std::nan("");
+    const double self_cpu = (cpu_seconds(::getpid()) - self_cpu_at_measure) / measured_s;
     const double sent_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::this_thread::sleep_for(2s);  // the last fixes reach the clients
 
@@ -407,6 +441,8 @@ int run(const Options& o) {
         ws["fixes_stored"] = stats.value("fixes_stored", nlohmann::json(nullptr));
         std::printf("gateway /api/stats: %s\n", ws.dump().c_str());
     }
+    std::printf("CPU while measured (share of one core): gateway %.1f %%, this tool %.1f %%\n", 100.0 * gateway_cpu,
+                100.0 * self_cpu);
     if (gateway) {
         std::printf("gateway RSS:%s\n", vm_rss(gateway->pid()).c_str());
         const auto status = gateway->stop();
