@@ -26,7 +26,7 @@ GatewayConfig parse_gateway_config(std::string_view text, const std::string& whe
     const nlohmann::json j = parse_json_config(text, where);
     const JsonFields f(j, where);
     f.allow_only({"http", "air", "radio", "spi", "gpiochip", "radio_reset", "radio_dio0", "db", "web", "keys", "ws_queue_limit",
-                  "max_connections"},
+                  "max_connections", "max_ws_clients", "ws_idle_timeout_s"},
                  kLoraKeys);
     auto host_port = [&](const char* key) {
         const std::string text_value = f.string(key);
@@ -56,6 +56,16 @@ GatewayConfig parse_gateway_config(std::string_view text, const std::string& whe
             throw ConfigError(where + ": key 'max_connections' must be 1.." + std::to_string(kMaxConnectionsLimit));
         }
         c.max_connections = static_cast<int>(n);
+    }
+    if (f.has("max_ws_clients")) {
+        const long long n = f.integer("max_ws_clients");
+        if (n < 1 || n > 100000) throw ConfigError(where + ": key 'max_ws_clients' must be 1..100000");
+        c.max_ws_clients = static_cast<int>(n);
+    }
+    if (f.has("ws_idle_timeout_s")) {
+        const long long n = f.integer("ws_idle_timeout_s");
+        if (n < 2 || n > 86400) throw ConfigError(where + ": key 'ws_idle_timeout_s' must be 2..86400");
+        c.ws_idle_timeout_s = static_cast<int>(n);
     }
     return c;
 }

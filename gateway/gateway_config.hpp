@@ -35,15 +35,21 @@ struct GatewayConfig {
     int ws_queue_limit = 512;
     /// HTTP connections (WebSocket clients included) open at once; more are closed at accept.
     int max_connections = 256;
+    /// WebSocket clients connected (or in their handshake) at once; an upgrade past it is
+    /// refused with 503 (counted in /api/stats ws_refused).
+    int max_ws_clients = 64;
+    /// A WebSocket client that sends nothing is pinged after half of this, and closed if it has
+    /// not answered by the end (it stopped reading; ws_unresponsive_closed).
+    int ws_idle_timeout_s = 60;
 };
 
 /// A config file is a short JSON object; anything larger is refused unread.
 inline constexpr std::size_t kMaxConfigFileBytes = std::size_t{1} << 20;
 
 /// Reads a JSON config file (keys: http, air, radio, spi, gpiochip, radio_reset, radio_dio0, the
-/// LoRa keys of LoraSettings, db, web, keys, ws_queue_limit, max_connections) over `base`; throws
-/// ConfigError naming the file and key (parse_gateway_config), or the file when it cannot be
-/// read or holds more than kMaxConfigFileBytes.
+/// LoRa keys of LoraSettings, db, web, keys, ws_queue_limit, max_connections, max_ws_clients,
+/// ws_idle_timeout_s) over `base`; throws ConfigError naming the file and key
+/// (parse_gateway_config), or the file when it cannot be read or holds more than kMaxConfigFileBytes.
 GatewayConfig load_gateway_config(const std::filesystem::path& file, GatewayConfig base);
 
 /// The parse of load_gateway_config, from the file's text; `where` names the source in messages

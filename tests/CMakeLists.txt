@@ -54,6 +54,7 @@ add_executable(reckon_gateway_tests
   gateway/static_files_test.cpp
   gateway/store_test.cpp
   gateway/text_file_test.cpp
+  gateway/websocket_session_test.cpp
 )
 target_link_libraries(reckon_gateway_tests PRIVATE reckon_gateway_lib SQLite::SQLite3 GTest::gtest_main)
 target_compile_definitions(reckon_gateway_tests PRIVATE RECKON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -113,3 +114,4 @@ add_test(NAME deploy.systemd_units
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/systemd_units_test.sh ${PROJECT_SOURCE_DIR}/deploy/pi
                  $<TARGET_FILE:reckon-gateway> $<TARGET_FILE:reckon-node>)
 set_tests_properties(deploy.systemd_units PROPERTIES TIMEOUT 60 LABELS deploy)
+add_subdirectory(load)

@@ -56,6 +56,11 @@ ServeCommand::ServeCommand(CLI::App& app)
     sub_->add_option("--max-connections", max_connections_,
                      "HTTP connections (WebSocket clients included) open at once; more are closed at accept "
                      "(config: max_connections; default 256)");
+    sub_->add_option("--max-ws-clients", max_ws_clients_,
+                     "WebSocket clients at once; more are refused with 503 (config: max_ws_clients; default 64)");
+    sub_->add_option("--ws-idle-timeout", ws_idle_timeout_s_,
+                     "seconds after which a WebSocket client that answers no ping (it stopped reading) is closed; "
+                     "pinged at half of it (config: ws_idle_timeout_s; default 60)");
 }
 
 int ServeCommand::run() {
@@ -90,6 +95,14 @@ int ServeCommand::run() {
                 throw ConfigError("--max-connections must be 1.." + std::to_string(kMaxConnectionsLimit));
             }
             c.max_connections = max_connections_;
+        }
+        if (sub_->count("--max-ws-clients")) {
+            if (max_ws_clients_ < 1 || max_ws_clients_ > 100000) throw ConfigError("--max-ws-clients must be 1..100000");
+            c.max_ws_clients = max_ws_clients_;
+        }
+        if (sub_->count("--ws-idle-timeout")) {
+            if (ws_idle_timeout_s_ < 2 || ws_idle_timeout_s_ > 86400) throw ConfigError("--ws-idle-timeout must be 2..86400");
+            c.ws_idle_timeout_s = ws_idle_timeout_s_;
         }
         validate(c);
     } catch (const ConfigError& e) {

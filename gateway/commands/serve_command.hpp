@@ -21,6 +21,8 @@ private:
     double frequency_hz_ = 0, bandwidth_hz_ = 0;
     int ws_queue_limit_ = 0;
     int max_connections_ = 0;
+    int max_ws_clients_ = 0;
+    int ws_idle_timeout_s_ = 0;
 };
 
 }  // namespace reckon::gateway

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace reckon::gateway {
@@ -245,6 +246,19 @@ TEST_F(ServeStartTest, HostileConfigFilesAreUsageErrorsNamingTheFile) {
         fs::remove(cfg);
     }
     EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+TEST_F(ServeKeysTest, WebSocketBoundsOutOfRangeRefuseStartNamingTheFlag) {
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"--max-ws-clients", "0"}, {"--max-ws-clients", "100001"}, {"--ws-idle-timeout", "1"}};
+    for (const auto& [flag, value] : cases) {
+        const auto o = testing::run_command<ServeCommand>(
+            "serve", {"--web", RECKON_SOURCE_DIR "/web", "--db", (dir.path() / "gw.db").string(), "--http", "127.0.0.1:0",
+                      "--air", "127.0.0.1:0", flag, value});
+        EXPECT_EQ(o.status, 2) << flag << " " << value;
+        EXPECT_NE(o.err.find(flag + " must be"), std::string::npos) << o.err;
+        EXPECT_FALSE(fs::exists(dir.path() / "gw.db"));
+    }
 }
 
 }  // namespace
