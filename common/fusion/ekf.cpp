@@ -14,8 +14,13 @@ namespace {
 
 // gcc -O2 keeps these 3- and 4-trip loops rolled (the triangular ones with their index
 // arithmetic); fully unrolled, the MARG update takes about 160 ns instead of 260 ns. The
-// arithmetic and its order are unchanged, so are the results.
+// arithmetic and its order are unchanged, so are the results. clang unrolls these loops itself
+// and warns (an error under -Werror) where a requested unroll of a triangular loop fails.
+#if defined(__clang__)
+#define RECKON_UNROLL
+#else
 #define RECKON_UNROLL _Pragma("GCC unroll 4")
+#endif
 
 // h(q) = R(q)^T v and its Jacobian ∂h/∂q (ahrs docs, "Correction step": the rows of H for one
 // reference vector), for the body->world quaternion q = (w, x, y, z) and a reference with no
