@@ -38,7 +38,10 @@ ParamValues resolve_params(const EstimatorInfo& info, bool use_magnetometer, con
     for (const ParamSpec& p : info.params) {
         values[std::string(p.key)] = use_magnetometer ? p.default_marg : p.default_imu;
     }
-    for (const auto& [key, value] : overrides) {
+    for (const auto& override_entry : overrides) {
+        // Named copies, not structured bindings: clang 14 cannot capture a binding in a lambda.
+        const std::string& key = override_entry.first;
+        const auto& value = override_entry.second;
         const auto spec = std::find_if(info.params.begin(), info.params.end(), [&](const ParamSpec& p) { return p.key == key; });
         if (spec == info.params.end()) {
             std::string known;
