@@ -112,7 +112,7 @@ TEST(NodeRoutes, PathsThatAreNotUtf8AnswerWithValidJson) {
     HttpResponse res;
     ASSERT_NO_THROW(res = route_node_request(request(http::verb::get, "/api/status"), odd, "s"));
     EXPECT_EQ(res.result(), http::status::ok);
-    EXPECT_NO_THROW(nlohmann::json::parse(res.body()));
+    EXPECT_TRUE(nlohmann::json::accept(res.body())) << res.body();
 }
 
 TEST(NodeRoutes, ErrorResponsesAreJson) {
