@@ -45,6 +45,10 @@ stage "configure (clang, sanitizers)" cmake -S . -B "$san_dir" -G Ninja -DCMAKE_
 stage "build (clang, sanitizers)" cmake --build "$san_dir" -j"$jobs" --target reckon_fuzz_targets "${SANITIZED_SUITES[@]}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 stage "fuzz targets (libFuzzer)" ctest --test-dir "$san_dir" -L fuzz --output-on-failure -j"$jobs"
-# Only SANITIZED_SUITES were built here; ctest lists the others as *_NOT_BUILT.
-stage "suites under ASan + UBSan" ctest --test-dir "$san_dir" -LE 'fuzz|browser|deploy' -E '_NOT_BUILT$' \
+# Only SANITIZED_SUITES were built here; ctest lists the others as *_NOT_BUILT. One test is left
+# to the gcc run: it starts the gateway with 64 descriptors and uses them all up, and then the
+# sanitizer runtime itself cannot get one (it checks memory through a pipe before its vptr check,
+# and reports a valid Boost.System error category as "invalid vptr").
+stage "suites under ASan + UBSan" ctest --test-dir "$san_dir" -LE 'fuzz|browser|deploy' \
+  -E '_NOT_BUILT$|UsedUpDescriptorsDoNotSpinTheGatewayAndItRecovers' \
   --output-on-failure -j"$jobs" --timeout 600
