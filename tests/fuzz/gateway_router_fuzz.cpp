@@ -5,6 +5,7 @@
 // root that holds a symlink pointing out of it. Aborts if anything throws out, if an answer's
 // status is outside 200..599 or its body is not valid JSON (which includes valid UTF-8), or if a
 // static path resolves outside the root or to anything but a regular file.
+#include "tests/fuzz/fuzz_http_request.hpp"
 #include "gateway/api/http_session.hpp"
 #include "gateway/api/router.hpp"
 #include "gateway/api/static_files.hpp"
@@ -108,21 +109,9 @@ void check_static(const HttpRequest& req) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     World& w = world();
-    http::request_parser<http::string_body> parser;
-    parser.body_limit(HttpSession::kBodyLimitBytes);
-    parser.eager(true);
-    boost::beast::error_code ec;
-    std::size_t used = 0;
-    while (used < size && !parser.is_done()) {
-        const std::size_t n = parser.put(boost::asio::buffer(data + used, size - used), ec);
-        if (ec) break;  // malformed or over a limit: the server answers 4xx without routing it
-        used += n;
-        if (n == 0) break;
-    }
-    if (!ec && !parser.is_done() && used == size) parser.put_eof(ec);  // the client closed
-    if (ec || !parser.is_done()) return 0;
-
-    const HttpRequest& req = parser.get();
+    const auto parsed = reckon::fuzz::parse_http_request(data, size, HttpSession::kBodyLimitBytes);
+    if (!parsed) return 0;  // the server answers 4xx without routing it
+    const HttpRequest& req = *parsed;
     const std::string_view target = req.target();
     try {
         if (target.substr(0, 5) == "/api/") {

@@ -3,6 +3,7 @@
 // route_node_request with a fake NodeControl and a token. Aborts if anything throws out, if the
 // status is outside 200..599 or the body is not valid JSON (which includes valid UTF-8), or if
 // the recording changed without the exact token.
+#include "tests/fuzz/fuzz_http_request.hpp"
 #include "node/http_routes.hpp"
 #include "node/http_server.hpp"
 
@@ -60,21 +61,9 @@ bool has_token(const HttpRequest& req) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    http::request_parser<http::string_body> parser;
-    parser.body_limit(HttpServer::kBodyLimitBytes);
-    parser.eager(true);
-    boost::beast::error_code ec;
-    std::size_t used = 0;
-    while (used < size && !parser.is_done()) {
-        const std::size_t n = parser.put(boost::asio::buffer(data + used, size - used), ec);
-        if (ec) break;  // malformed or over a limit: the server answers 4xx without routing it
-        used += n;
-        if (n == 0) break;
-    }
-    if (!ec && !parser.is_done() && used == size) parser.put_eof(ec);
-    if (ec || !parser.is_done()) return 0;
-
-    const HttpRequest& req = parser.get();
+    const auto parsed = reckon::fuzz::parse_http_request(data, size, HttpServer::kBodyLimitBytes);
+    if (!parsed) return 0;  // the server answers 4xx without routing it
+    const HttpRequest& req = *parsed;
     FakeNode node;
     // Start from either state, so that both start and stop are reached.
     node.recording = size % 2 == 1;

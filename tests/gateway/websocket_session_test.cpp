@@ -6,6 +6,7 @@
 #include "common/wire/v1_frame.hpp"
 #include "common/wire/v1_position.hpp"
 #include "test_db.hpp"
+#include "tests/support/polling.hpp"
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -53,12 +54,7 @@ bool run_until(asio::io_context& io, const bool& done, Clock::time_point deadlin
 }
 
 bool eventually(const std::function<bool()>& probe, std::chrono::milliseconds timeout) {
-    const auto deadline = Clock::now() + timeout;
-    for (;;) {
-        if (probe()) return true;
-        if (Clock::now() >= deadline) return false;
-        std::this_thread::sleep_for(20ms);
-    }
+    return reckon::testing::eventually(probe, timeout, 20ms);
 }
 
 /// One request on a fresh connection, answered within 5 s or throws.

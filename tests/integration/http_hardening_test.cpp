@@ -6,6 +6,7 @@
 
 #include "tests/integration/http_client.hpp"
 #include "tests/integration/process.hpp"
+#include "tests/support/polling.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -39,29 +40,14 @@ using json = nlohmann::json;
 using namespace std::chrono_literals;
 using reckon::testing::get_json;
 using reckon::testing::Process;
+using reckon::testing::eventually;
+using reckon::testing::read_file;
 using reckon::testing::run_to_completion;
 
 const std::string kGatewayBin = RECKON_GATEWAY_BIN;
 const std::string kNodeBin = RECKON_NODE_BIN;
 const std::string kWebDir = RECKON_WEB_DIR;
 constexpr auto kStartTimeout = 10s;
-
-bool eventually(const std::function<bool()>& probe, std::chrono::milliseconds timeout,
-                std::chrono::milliseconds interval = 50ms) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    for (;;) {
-        if (probe()) return true;
-        if (std::chrono::steady_clock::now() >= deadline) return false;
-        std::this_thread::sleep_for(interval);
-    }
-}
-
-std::string read_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 bool contains(const std::string& haystack, const std::string& needle) { return haystack.find(needle) != std::string::npos; }
 

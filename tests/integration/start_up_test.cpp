@@ -2,6 +2,7 @@
 // `serve --db` does with a file that is not its own or when it cannot start, and hostile config
 // and key files. Each case runs a binary to completion; none is left running.
 #include "tests/integration/process.hpp"
+#include "tests/support/polling.hpp"
 #include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -22,6 +23,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using reckon::testing::read_file;
 using reckon::testing::RunResult;
 
 const std::string kGatewayBin = RECKON_GATEWAY_BIN;
@@ -29,11 +31,6 @@ const std::string kNodeBin = RECKON_NODE_BIN;
 const std::string kWebDir = RECKON_WEB_DIR;
 
 bool contains(const std::string& haystack, const std::string& needle) { return haystack.find(needle) != std::string::npos; }
-
-std::string read_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 class StartUpTest : public ::testing::Test {
 protected:

@@ -10,6 +10,7 @@
 #include "tests/integration/air_relay.hpp"
 #include "tests/integration/http_client.hpp"
 #include "tests/integration/process.hpp"
+#include "tests/support/polling.hpp"
 
 #include "common/hw/lora_radio.hpp"
 
@@ -50,6 +51,8 @@ using reckon::testing::http_get;
 using reckon::testing::http_post;
 using reckon::testing::HttpReply;
 using reckon::testing::Process;
+using reckon::testing::eventually;
+using reckon::testing::read_file;
 using reckon::testing::run_to_completion;
 using reckon::testing::WebSocketClient;
 
@@ -61,18 +64,6 @@ const std::string kWebDir = RECKON_WEB_DIR;
 // holds, so the usual run is far shorter.
 constexpr auto kStartTimeout = 10s;
 constexpr auto kSettleTimeout = 10s;
-
-// Polls `probe` until it returns true; false when `timeout` passes first. Systems under test
-// run in other processes, so "eventually" is the only honest way to wait for them.
-bool eventually(const std::function<bool()>& probe, std::chrono::milliseconds timeout,
-                std::chrono::milliseconds interval = 50ms) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    for (;;) {
-        if (probe()) return true;
-        if (std::chrono::steady_clock::now() >= deadline) return false;
-        std::this_thread::sleep_for(interval);
-    }
-}
 
 // A fresh directory under the system temp dir, removed with everything in it on destruction.
 class TempDir {
@@ -93,13 +84,6 @@ public:
 private:
     fs::path path_;
 };
-
-std::string read_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 void write_file(const fs::path& p, const std::string& text) {
     std::ofstream out(p, std::ios::binary | std::ios::trunc);
