@@ -38,11 +38,11 @@ bool answerable(const beast::error_code& ec) {
 }  // namespace
 
 HttpSession::HttpSession(boost::asio::ip::tcp::socket socket, const HttpContext& ctx)
-    : stream_(std::move(socket)), ctx_(ctx) {
-    ctx_.connections->open.fetch_add(1, std::memory_order_relaxed);
+    : stream_(std::move(socket)), ctx_(ctx), connections_(ctx.connections) {
+    connections_->open.fetch_add(1, std::memory_order_relaxed);
 }
 
-HttpSession::~HttpSession() { ctx_.connections->open.fetch_sub(1, std::memory_order_relaxed); }
+HttpSession::~HttpSession() { connections_->open.fetch_sub(1, std::memory_order_relaxed); }
 
 void HttpSession::run() { read_next(); }
 

@@ -70,6 +70,9 @@ private:
     boost::beast::flat_buffer buffer_;
     std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
     const HttpContext& ctx_;
+    /// Its own share of the counters: a session still queued when the io_context shuts down is
+    /// destroyed after the GatewayApp that owns ctx_, and its destructor must not reach through it.
+    std::shared_ptr<ConnectionStats> connections_;
     bool drain_on_close_ = false;
 };
 
