@@ -10,9 +10,10 @@ packages=(
   chromium curl sqlite3 systemd
   clang libclang-rt-14-dev
 )
-# Node.js and npm drive the browser test; keep an installed Node (it may be newer than Debian's).
+# Node.js drives the browser test; keep an installed Node (it may be newer than Debian's). npm is
+# not needed: deploy/fetch-browser-deps.sh fetches the one locked package (Debian's npm would bring
+# about 400 packages).
 command -v node >/dev/null 2>&1 || packages+=(nodejs)
-command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -34,8 +34,8 @@ stage "install dependencies" bash deploy/install-deps.sh
 # sixth of a file's compile time (websocket_session_test.cpp: 74 s with -g, 61 s with -g1) and
 # more of the link; the code generated is the same.
 stage "build (gcc, warnings are errors)" env RECKON_DEBUG_INFO=lines bash deploy/build.sh
-# The browser test's only npm dependency, at the version the lock file pins.
-stage "npm ci (browser test)" bash -c 'cd tests/browser && npm ci --no-audit --no-fund --loglevel=error'
+# The browser test's only npm dependency, at the version and sha512 the lock file pins.
+stage "playwright-core (browser test)" bash deploy/fetch-browser-deps.sh
 stage "ctest (every suite)" ctest --test-dir "$build_dir" --output-on-failure -j"$jobs" --timeout 300
 
 # clang with ASan + UBSan in every library (and libFuzzer's coverage, RECKON_FUZZ_INSTRUMENT): the

@@ -117,4 +117,10 @@ add_test(NAME deploy.systemd_units
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/systemd_units_test.sh ${PROJECT_SOURCE_DIR}/deploy/pi
                  $<TARGET_FILE:reckon-gateway> $<TARGET_FILE:reckon-node>)
 set_tests_properties(deploy.systemd_units PROPERTIES TIMEOUT 60 LABELS deploy)
+# The browser test's dependency fetch (deploy/fetch-browser-deps.sh) against a loopback registry.
+if(NODE_EXECUTABLE)
+  add_test(NAME deploy.fetch_browser_deps
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/fetch_browser_deps_test.sh ${PROJECT_SOURCE_DIR}/deploy/fetch-browser-deps.sh)
+  set_tests_properties(deploy.fetch_browser_deps PROPERTIES TIMEOUT 60 LABELS deploy)
+endif()
 add_subdirectory(load)
