@@ -39,6 +39,8 @@ Navigator::Navigator(std::unique_ptr<Estimator> estimator, const NavigatorParams
         recent_.assign(n - 1, Recent{});
     }
     delay_line_.resize(delay + 1);
+    // Enough blocks to take out every one that holds a sample of the delay line or the present one.
+    initial_gyro_blocks_ = RestBlockMeans((delay_line_.size() + 1) / kRestBlockSamples + 2);
     settle_samples_ = std::max(0.0, std::round(p.stop_settle_s * p.sample_rate_hz));
 }
 
@@ -74,8 +76,10 @@ void Navigator::forget_unconfirmed_start(ImuSample& s) noexcept {
             gyro_bias_rads_ = gyro_mean;
         } else {
             const Eigen::Vector3d variance = initial_gyro_m2_ / static_cast<double>(n - 1);
+            Eigen::Vector3d block_variance;
+            const std::size_t blocks = initial_gyro_blocks_.blocks_without_last(m, block_variance);
             gyro_bias_rads_ = combine_gyro_bias(Eigen::Vector3d::Zero(), params_.gyro_bias_prior_sigma_rads, gyro_mean,
-                                                variance, n - m);
+                                                rest_mean_variance_rads2(variance, n - m, block_variance, blocks));
         }
     }
     if (params_.level_start_max_tilt_rad > 0.0 && acc_offset_mps2_ != Eigen::Vector3d::Zero()) {
@@ -117,16 +121,21 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
         const Eigen::Vector3d delta = gyro_vehicle - initial_gyro_mean_;
         initial_gyro_mean_ += delta / static_cast<double>(initial_gyro_count_);
         initial_gyro_m2_ += delta.cwiseProduct(gyro_vehicle - initial_gyro_mean_);
+        initial_gyro_blocks_.add(gyro_vehicle);
         const Eigen::Vector3d& mean = initial_gyro_mean_;
         if (mean.norm() <= params_.max_initial_gyro_bias_rads) {
             if (!std::isfinite(params_.gyro_bias_prior_sigma_rads)) {
                 gyro_bias_rads_ = mean;
             } else if (initial_gyro_count_ >= kMinRestSamplesToWeigh) {
                 // Calibrated samples: the prior is a residual bias of zero. The rest's own sample
-                // variance says how much its mean knows (more if the sensor sat quieter).
+                // variance says how much its mean knows (more if the sensor sat quieter), unless
+                // its block means wander more than white noise does: then it was turning slowly,
+                // and its mean knows the bias only to within that wander.
                 const Eigen::Vector3d variance = initial_gyro_m2_ / static_cast<double>(initial_gyro_count_ - 1);
-                gyro_bias_rads_ = combine_gyro_bias(Eigen::Vector3d::Zero(), params_.gyro_bias_prior_sigma_rads, mean,
-                                                    variance, initial_gyro_count_);
+                gyro_bias_rads_ = combine_gyro_bias(
+                    Eigen::Vector3d::Zero(), params_.gyro_bias_prior_sigma_rads, mean,
+                    rest_mean_variance_rads2(variance, initial_gyro_count_, initial_gyro_blocks_.variance(),
+                                             initial_gyro_blocks_.blocks()));
             }
         }
     }

@@ -2,6 +2,7 @@
 
 #include "common/fusion/estimator.hpp"
 #include "common/nav/gait_zero_velocity_detector.hpp"
+#include "common/nav/gyro_bias_prior.hpp"
 #include "common/nav/mag_aid_gate.hpp"
 #include "common/nav/mag_disturbance_check.hpp"
 #include "common/nav/nav_pipeline.hpp"
@@ -163,6 +164,8 @@ private:
     Eigen::Vector3d initial_gyro_mean_{0, 0, 0};
     Eigen::Vector3d initial_gyro_m2_{0, 0, 0};
     std::size_t initial_gyro_count_ = 0;
+    /// The starting rest's block means: whether it read a constant bias plus white noise.
+    RestBlockMeans initial_gyro_blocks_;
     Eigen::Vector3d initial_acc_mean_{0, 0, 0};  ///< vehicle-frame specific force over the starting rest
     Eigen::Vector3d acc_offset_mps2_{0, 0, 0};   ///< the level-start offset (x, y; z is left to gravity)
     std::optional<SegmentCorrection> correction_;

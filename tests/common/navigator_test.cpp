@@ -13,6 +13,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
+#include <utility>
 
 namespace reckon {
 namespace {
@@ -178,6 +180,79 @@ TEST(Navigator, CalibratedGyroWeighsTheStartingRestAgainstItsPrior) {
     EXPECT_LT(b.norm(), 0.75 * m.norm());  // pulled towards the prior, not replaced by the rest
     // Fewer than ten samples say too little about their own spread: the prior stands.
     EXPECT_EQ(bias_after_rest(0.0005, 9), Eigen::Vector3d::Zero());
+}
+
+// 1 s at 200 Hz of a still sensor whose gyro reads `rate(t)` plus white noise of 0.002 rad/s
+// per axis, with a calibrated gyro's prior of 0.2 deg/s (a factory-calibrated IMU's tolerance).
+template <class Rate>
+std::pair<Eigen::Vector3d, Eigen::Vector3d> bias_and_mean_after_rest(Rate rate) {
+    NavigatorParams p;
+    p.sample_rate_hz = 200.0;
+    p.gyro_bias_prior_sigma_rads = 0.2 * std::numbers::pi / 180.0;
+    Navigator nav(make_estimator("madgwick"), p);
+    std::mt19937 rng(14);
+    std::normal_distribution<double> noise(0.0, 0.002);
+    Eigen::Vector3d sum{0, 0, 0};
+    ImuSample s;
+    s.acc_mps2 = {0, 0, 9.8};
+    const int n = 200;
+    for (int i = 0; i < n; ++i) {
+        s.t_s = i / 200.0;
+        s.gyro_rads = rate(s.t_s) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+        sum += s.gyro_rads;
+        nav.update(s, 1.0 / 200.0);
+        EXPECT_TRUE(nav.state().stationary) << i;  // the detector cannot tell: both look still
+    }
+    return {nav.gyro_bias_rads(), sum / n};
+}
+
+TEST(Navigator, StartingRestThatTurnsSlowlyIsNotTakenForBias) {
+    // A foot creeping into its first step: about the vertical the rate grows from 0 to
+    // 0.02 rad/s (1.1 deg/s) over the second, a mean of 0.6 deg/s that is a turn, not bias.
+    // Per-sample it is as still as a rest, but its block means wander far more than white
+    // noise lets them, so the rest's mean knows the bias only to within that wander and the
+    // prior (zero: the samples are calibrated) wins.
+    const auto [bias, mean] = bias_and_mean_after_rest([](double t) { return Eigen::Vector3d(0, 0, 0.02 * t); });
+    EXPECT_GT(mean.z(), 0.009);
+    EXPECT_LT(std::abs(bias.z()), 0.35 * mean.z());  // the old rule (variance / N): 0.98
+    // The still axes pass the test: their means stand (white noise, within the prior's sigma).
+    EXPECT_NEAR(bias.x(), mean.x(), 0.05 * std::abs(mean.x()) + 1e-6);
+}
+
+TEST(Navigator, TrueStartingRestIsTakenForBias) {
+    // The same mean rate, but constant: bias plus white noise; the block means scatter as the
+    // noise predicts, and the rest's mean (known to 0.00014 rad/s) outweighs the prior.
+    const auto [bias, mean] = bias_and_mean_after_rest([](double) { return Eigen::Vector3d(0.003, -0.002, 0.01); });
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(bias[i], mean[i], 0.01 * std::abs(mean[i])) << i;
+}
+
+TEST(GyroBiasPrior, RestMeanVarianceTestsBlockMeansAgainstWhiteNoise) {
+    // 10 blocks of 10 readings of variance 1e-4: white noise predicts block means of variance 1e-5.
+    const Eigen::Vector3d sample_var = Eigen::Vector3d::Constant(1e-4);
+    const Eigen::Vector3d white = sample_var / 100.0;
+    // chi-square(9) at 0.001 is 27.88: up to 27.88 / 9 = 3.1 times the expected scatter passes.
+    EXPECT_NEAR(chi_square_quantile_upper(9), 27.88, 0.3);
+    EXPECT_NEAR(chi_square_quantile_upper(1), 10.83, 0.4);
+    EXPECT_EQ(rest_mean_variance_rads2(sample_var, 100, Eigen::Vector3d::Constant(2.5e-5), 10), white);
+    const Eigen::Vector3d wander(4e-5, 1e-5, 0.0);
+    const Eigen::Vector3d v = rest_mean_variance_rads2(sample_var, 100, wander, 10);
+    EXPECT_DOUBLE_EQ(v.x(), 4e-5 + 1e-6);  // refuted: the wander plus the noise
+    EXPECT_DOUBLE_EQ(v.y(), 1e-6);
+    EXPECT_DOUBLE_EQ(v.z(), 1e-6);
+    // One block cannot be tested.
+    EXPECT_EQ(rest_mean_variance_rads2(sample_var, 10, wander, 1), Eigen::Vector3d::Constant(1e-5));
+}
+
+TEST(GyroBiasPrior, RestBlockMeansForgetTheNewestReadings) {
+    RestBlockMeans blocks(4);
+    for (int i = 0; i < 30; ++i) blocks.add(Eigen::Vector3d::Constant(i < 20 ? (i % 10 < 5 ? 0.0 : 2.0) : 9.0));
+    EXPECT_EQ(blocks.blocks(), 3u);  // means 1, 1, 9
+    EXPECT_GT(blocks.variance().x(), 10.0);
+    Eigen::Vector3d v;
+    EXPECT_EQ(blocks.blocks_without_last(3, v), 2u);  // the last block holds them
+    EXPECT_NEAR(v.x(), 0.0, 1e-12);
+    EXPECT_EQ(blocks.blocks_without_last(0, v), 3u);
+    EXPECT_NEAR(v.x(), blocks.variance().x(), 1e-12);
 }
 
 // A level board whose accelerometer reads `acc` at rest, for 2 s at 20 Hz.

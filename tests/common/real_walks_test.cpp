@@ -9,6 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -23,9 +26,11 @@ constexpr const char* kFootAlgorithm = "madgwick";
 
 ImuRecording read_walk(const std::string& file) { return parse_imu_csv(testing::read_test_data("real/" + file)); }
 
-std::vector<NavState> navigate_foot(const ImuRecording& rec) {
+std::vector<NavState> navigate_foot(const ImuRecording& rec,
+                                    double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity()) {
     auto pipeline = make_pipeline("strapdown", build_estimator(kFootAlgorithm, false), Vehicle::foot,
-                                  estimate_rate_hz(rec.samples));
+                                  estimate_rate_hz(rec.samples), Eigen::Quaterniond::Identity(),
+                                  gyro_bias_prior_sigma_rads);
     return navigate_recording(*pipeline, rec.samples);
 }
 
@@ -69,10 +74,26 @@ TrackError pyshoe_error(const ImuRecording& rec, const std::vector<NavState>& tr
     return e;
 }
 
-TrackError navigate_pyshoe(const std::string& file) {
+TrackError navigate_pyshoe(const std::string& file,
+                           double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity()) {
     const ImuRecording rec = read_walk(file);
     if (rec.position_truth.size() != rec.samples.size()) throw std::runtime_error(file + ": no truth column");
-    return pyshoe_error(rec, navigate_foot(rec));
+    return pyshoe_error(rec, navigate_foot(rec, gyro_bias_prior_sigma_rads));
+}
+
+TEST(RealWalks, DISABLED_Sweep) {
+    for (double deg : {1e9, 0.5, 0.2, 0.1, 0.05}) {
+        const double sig = deg * std::numbers::pi / 180.0;
+        for (const char* file : {"pyshoe_walk_a.csv.gz", "pyshoe_run_a.csv.gz", "pyshoe_walk_b.csv.gz",
+                                 "pyshoe_run_b.csv.gz", "pyshoe_shuffle_a.csv.gz"}) {
+            std::printf("%g %s %.4f\n", deg, file, navigate_pyshoe(file, sig).armse_m);
+        }
+        const ImuRecording rec = read_walk("xio_gait_short_walk.csv.gz");
+        const std::vector<NavState> track = navigate_foot(rec, sig);
+        double d = 0.0;
+        for (std::size_t i = 1; i < track.size(); ++i) d += (track[i].pos_m - track[i - 1].pos_m).norm();
+        std::printf("%g xio %.4f %.4f %%\n", deg, track.back().pos_m.norm(), 100.0 * track.back().pos_m.norm() / d);
+    }
 }
 
 // Each PyShoe trial pinned at its measured ARMSE with a margin of about 20 % (docs/notes-foot.md).
