@@ -81,21 +81,6 @@ TrackError navigate_pyshoe(const std::string& file,
     return pyshoe_error(rec, navigate_foot(rec, gyro_bias_prior_sigma_rads));
 }
 
-TEST(RealWalks, DISABLED_Sweep) {
-    for (double deg : {1e9, 0.5, 0.2, 0.1, 0.05}) {
-        const double sig = deg * std::numbers::pi / 180.0;
-        for (const char* file : {"pyshoe_walk_a.csv.gz", "pyshoe_run_a.csv.gz", "pyshoe_walk_b.csv.gz",
-                                 "pyshoe_run_b.csv.gz", "pyshoe_shuffle_a.csv.gz"}) {
-            std::printf("%g %s %.4f\n", deg, file, navigate_pyshoe(file, sig).armse_m);
-        }
-        const ImuRecording rec = read_walk("xio_gait_short_walk.csv.gz");
-        const std::vector<NavState> track = navigate_foot(rec, sig);
-        double d = 0.0;
-        for (std::size_t i = 1; i < track.size(); ++i) d += (track[i].pos_m - track[i - 1].pos_m).norm();
-        std::printf("%g xio %.4f %.4f %%\n", deg, track.back().pos_m.norm(), 100.0 * track.back().pos_m.norm() / d);
-    }
-}
-
 // Each PyShoe trial pinned at its measured ARMSE with a margin of about 20 % (docs/notes-foot.md).
 // Tuning trials (the foot detector's window, floor and threshold were chosen on them): walk_a
 // and run_a. The previous fixed-threshold detector measured 0.051 and 0.135 m; PyShoe's own LSTM
@@ -137,7 +122,24 @@ TEST(RealWalks, PyShoeWalkBValidation) {
     // (docs/notes-foot.md). Pinned so that it does not get worse unnoticed.
     const TrackError e = navigate_pyshoe("pyshoe_walk_b.csv.gz");
     ASSERT_GT(e.points, 1000u);
-    EXPECT_LE(e.armse_m, 0.33);  // measured 0.281 m (fixed threshold 0.18 m; LSTM 0.077 m)
+    EXPECT_LE(e.armse_m, 0.32);  // measured 0.267 m (fixed threshold 0.18 m; LSTM 0.077 m)
+}
+
+// The PyShoe IMU is factory-calibrated (a LORD MicroStrain 3DM-GX3-25 per tests/data/real's
+// README): its samples arrive with the bias taken off to within the datasheet's gyro bias
+// stability, 0.2 deg/s, the prior the navigator weighs a starting rest against
+// (NavigatorParams::gyro_bias_prior_sigma_rads). walk_b's starting "rest" fails the white-noise
+// test of its block means and is weighed down (docs/notes-foot.md, "Starting-rest gyro bias");
+// the tuning trials' true rests pass it and keep their means.
+constexpr double kPyShoeGyroBiasSigma_rads = 0.2 * std::numbers::pi / 180.0;
+
+TEST(RealWalks, PyShoeWithTheCalibratedImusPrior) {
+    EXPECT_LE(navigate_pyshoe("pyshoe_walk_a.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.035);  // 0.0283 m
+    EXPECT_LE(navigate_pyshoe("pyshoe_run_a.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.04);    // 0.0320 m
+    // Validation: walk_b 0.267 -> 0.228 m, still above the 0.15 m; shuffle_a 0.038 -> 0.033 m.
+    EXPECT_LE(navigate_pyshoe("pyshoe_walk_b.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.26);
+    EXPECT_LE(navigate_pyshoe("pyshoe_shuffle_a.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.04);
+    EXPECT_LE(navigate_pyshoe("pyshoe_run_b.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.045);  // 0.0367 m
 }
 
 TEST(RealWalks, NoPyShoeTrialDiverges) {
