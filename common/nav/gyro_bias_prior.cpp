@@ -70,15 +70,20 @@ Eigen::Vector3d rest_mean_variance_rads2(const Eigen::Vector3d& sample_variance_
     const Eigen::Vector3d white = sample_variance_rads2 / static_cast<double>(samples);
     if (blocks < 2 || block_samples == 0) return white;
     const double limit = chi_square_quantile_upper(blocks - 1);
-    Eigen::Vector3d v = white;
+    // A rest is a rest of the whole sensor: a turn shows on whichever axes it projects onto, and
+    // a nearly steady turn about one axis may not show there at all. So if any axis refutes the
+    // rest, every axis's mean carries an unknown turn of the largest wander seen.
+    double wander = 0.0;
+    bool refuted = false;
     for (int i = 0; i < 3; ++i) {
         const double expected = sample_variance_rads2[i] / static_cast<double>(block_samples);
         const double scatter = block_mean_variance_rads2[i];
         if (!std::isfinite(scatter) || !std::isfinite(expected)) continue;
+        wander = std::max(wander, scatter);
         // scatter > limit * expected / (blocks - 1), written so that expected may be 0.
-        if (scatter * static_cast<double>(blocks - 1) > limit * expected) v[i] = scatter + white[i];
+        if (scatter * static_cast<double>(blocks - 1) > limit * expected) refuted = true;
     }
-    return v;
+    return refuted ? Eigen::Vector3d(white.array() + wander) : white;
 }
 
 RestBlockMeans::RestBlockMeans(std::size_t keep_last_blocks) : last_(keep_last_blocks) {}

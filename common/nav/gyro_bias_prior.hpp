@@ -64,7 +64,8 @@ double chi_square_quantile_upper(std::size_t dof, double false_alarm = kRestWhit
 /// degrees of freedom. While it is below the 1 - kRestWhiteNoiseFalseAlarm quantile the rest is
 /// taken for one: sigma^2 / samples, the white-noise figure. Above it the rate wandered (a foot
 /// creeping into its first step, a hand-held start): part of the mean is a turn, of the size the
-/// block means wander by, which no averaging removes: s_b^2 + sigma^2 / samples. Fewer than two
+/// block means wander by, which no averaging removes: on every axis (a rest is the whole
+/// sensor's) the largest axis s_b^2 + sigma^2 / samples. Fewer than two
 /// blocks cannot be tested: the white-noise figure.
 Eigen::Vector3d rest_mean_variance_rads2(const Eigen::Vector3d& sample_variance_rads2, std::size_t samples,
                                          const Eigen::Vector3d& block_mean_variance_rads2, std::size_t blocks,

@@ -215,8 +215,8 @@ TEST(Navigator, StartingRestThatTurnsSlowlyIsNotTakenForBias) {
     const auto [bias, mean] = bias_and_mean_after_rest([](double t) { return Eigen::Vector3d(0, 0, 0.02 * t); });
     EXPECT_GT(mean.z(), 0.009);
     EXPECT_LT(std::abs(bias.z()), 0.35 * mean.z());  // the old rule (variance / N): 0.98
-    // The still axes pass the test: their means stand (white noise, within the prior's sigma).
-    EXPECT_NEAR(bias.x(), mean.x(), 0.05 * std::abs(mean.x()) + 1e-6);
+    // The sensor turned, so no axis's mean is trusted more than the wander: all weighed down.
+    EXPECT_LT(std::abs(bias.x()), 0.35 * std::abs(mean.x()));
 }
 
 TEST(Navigator, TrueStartingRestIsTakenForBias) {
@@ -236,9 +236,10 @@ TEST(GyroBiasPrior, RestMeanVarianceTestsBlockMeansAgainstWhiteNoise) {
     EXPECT_EQ(rest_mean_variance_rads2(sample_var, 100, Eigen::Vector3d::Constant(2.5e-5), 10), white);
     const Eigen::Vector3d wander(4e-5, 1e-5, 0.0);
     const Eigen::Vector3d v = rest_mean_variance_rads2(sample_var, 100, wander, 10);
-    EXPECT_DOUBLE_EQ(v.x(), 4e-5 + 1e-6);  // refuted: the wander plus the noise
-    EXPECT_DOUBLE_EQ(v.y(), 1e-6);
-    EXPECT_DOUBLE_EQ(v.z(), 1e-6);
+    // x refutes the rest: every axis gets the largest wander plus its noise.
+    EXPECT_DOUBLE_EQ(v.x(), 4e-5 + 1e-6);
+    EXPECT_DOUBLE_EQ(v.y(), 4e-5 + 1e-6);
+    EXPECT_DOUBLE_EQ(v.z(), 4e-5 + 1e-6);
     // One block cannot be tested.
     EXPECT_EQ(rest_mean_variance_rads2(sample_var, 10, wander, 1), Eigen::Vector3d::Constant(1e-5));
 }
