@@ -9,6 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -23,9 +26,11 @@ constexpr const char* kFootAlgorithm = "madgwick";
 
 ImuRecording read_walk(const std::string& file) { return parse_imu_csv(testing::read_test_data("real/" + file)); }
 
-std::vector<NavState> navigate_foot(const ImuRecording& rec) {
+std::vector<NavState> navigate_foot(const ImuRecording& rec,
+                                    double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity()) {
     auto pipeline = make_pipeline("strapdown", build_estimator(kFootAlgorithm, false), Vehicle::foot,
-                                  estimate_rate_hz(rec.samples));
+                                  estimate_rate_hz(rec.samples), Eigen::Quaterniond::Identity(),
+                                  gyro_bias_prior_sigma_rads);
     return navigate_recording(*pipeline, rec.samples);
 }
 
@@ -69,10 +74,11 @@ TrackError pyshoe_error(const ImuRecording& rec, const std::vector<NavState>& tr
     return e;
 }
 
-TrackError navigate_pyshoe(const std::string& file) {
+TrackError navigate_pyshoe(const std::string& file,
+                           double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity()) {
     const ImuRecording rec = read_walk(file);
     if (rec.position_truth.size() != rec.samples.size()) throw std::runtime_error(file + ": no truth column");
-    return pyshoe_error(rec, navigate_foot(rec));
+    return pyshoe_error(rec, navigate_foot(rec, gyro_bias_prior_sigma_rads));
 }
 
 // Each PyShoe trial pinned at its measured ARMSE with a margin of about 20 % (docs/notes-foot.md).
@@ -116,7 +122,24 @@ TEST(RealWalks, PyShoeWalkBValidation) {
     // (docs/notes-foot.md). Pinned so that it does not get worse unnoticed.
     const TrackError e = navigate_pyshoe("pyshoe_walk_b.csv.gz");
     ASSERT_GT(e.points, 1000u);
-    EXPECT_LE(e.armse_m, 0.33);  // measured 0.281 m (fixed threshold 0.18 m; LSTM 0.077 m)
+    EXPECT_LE(e.armse_m, 0.32);  // measured 0.267 m (fixed threshold 0.18 m; LSTM 0.077 m)
+}
+
+// The PyShoe IMU is factory-calibrated (a LORD MicroStrain 3DM-GX3-25 per tests/data/real's
+// README): its samples arrive with the bias taken off to within the datasheet's gyro bias
+// stability, 0.2 deg/s, the prior the navigator weighs a starting rest against
+// (NavigatorParams::gyro_bias_prior_sigma_rads). walk_b's starting "rest" fails the white-noise
+// test of its block means and is weighed down (docs/notes-foot.md, "Starting-rest gyro bias");
+// the tuning trials' true rests pass it and keep their means.
+constexpr double kPyShoeGyroBiasSigma_rads = 0.2 * std::numbers::pi / 180.0;
+
+TEST(RealWalks, PyShoeWithTheCalibratedImusPrior) {
+    EXPECT_LE(navigate_pyshoe("pyshoe_walk_a.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.035);  // 0.0283 m
+    EXPECT_LE(navigate_pyshoe("pyshoe_run_a.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.04);    // 0.0320 m
+    // Validation: walk_b 0.267 -> 0.228 m, still above the 0.15 m; shuffle_a 0.038 -> 0.033 m.
+    EXPECT_LE(navigate_pyshoe("pyshoe_walk_b.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.26);
+    EXPECT_LE(navigate_pyshoe("pyshoe_shuffle_a.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.04);
+    EXPECT_LE(navigate_pyshoe("pyshoe_run_b.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.045);  // 0.0367 m
 }
 
 TEST(RealWalks, NoPyShoeTrialDiverges) {
