@@ -15,6 +15,7 @@ add_executable(reckon_common_tests
   common/estimator_properties_test.cpp
   common/experiment_study_test.cpp
   common/gait_zero_velocity_detector_test.cpp
+  common/gyro_bias_from_rests_test.cpp
   common/host_port_test.cpp
   common/imu_csv_test.cpp
   common/json_fields_test.cpp

@@ -71,7 +71,7 @@ void Navigator::forget_unconfirmed_start(ImuSample& s) noexcept {
     const double kept = static_cast<double>(n - m);
     const Eigen::Vector3d gyro_mean = (initial_gyro_mean_ * static_cast<double>(n) - gyro_sum) / kept;
     const Eigen::Vector3d acc_mean = (initial_acc_mean_ * static_cast<double>(n) - acc_sum) / kept;
-    if (gyro_mean.norm() <= params_.max_initial_gyro_bias_rads) {
+    if (params_.learn_starting_rest_gyro_bias && gyro_mean.norm() <= params_.max_initial_gyro_bias_rads) {
         if (!std::isfinite(params_.gyro_bias_prior_sigma_rads)) {
             gyro_bias_rads_ = gyro_mean;
         } else {
@@ -123,7 +123,7 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
         initial_gyro_m2_ += delta.cwiseProduct(gyro_vehicle - initial_gyro_mean_);
         initial_gyro_blocks_.add(gyro_vehicle);
         const Eigen::Vector3d& mean = initial_gyro_mean_;
-        if (mean.norm() <= params_.max_initial_gyro_bias_rads) {
+        if (params_.learn_starting_rest_gyro_bias && mean.norm() <= params_.max_initial_gyro_bias_rads) {
             if (!std::isfinite(params_.gyro_bias_prior_sigma_rads)) {
                 gyro_bias_rads_ = mean;
             } else if (initial_gyro_count_ >= kMinRestSamplesToWeigh) {

@@ -64,6 +64,10 @@ struct NavigatorParams {
     /// unless that mean exceeds this: then the sensor was not at rest [rad/s] (0.2: 11 deg/s,
     /// twice the MPU-9250's initial tolerance).
     double max_initial_gyro_bias_rads = 0.2;
+    /// false: the samples arrive with the gyro bias already taken off (the offline `navigate`
+    /// takes it from the recording's rests, gyro_bias_from_rests()), and the starting rest
+    /// teaches none; stops still refine it (gyro_bias_learning_rate).
+    bool learn_starting_rest_gyro_bias = true;
     /// Finite when the samples arrive gyro-calibrated (a still-mean bias already taken off): the
     /// bias left at the start is then zero to within this, one sigma per axis [rad/s] (see
     /// calibrated_gyro_bias_sigma_rads()). The starting rest's mean is then weighed against that

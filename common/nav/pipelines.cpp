@@ -1,6 +1,7 @@
 #include "common/nav/pipelines.hpp"
 
 #include "common/fusion/default_estimator.hpp"
+#include "common/nav/gyro_bias_from_rests.hpp"
 #include "common/nav/thesis_navigator.hpp"
 
 #include <algorithm>
@@ -87,6 +88,36 @@ std::unique_ptr<NavPipeline> make_pipeline(std::string_view nav, std::unique_ptr
         return std::make_unique<Navigator>(std::move(estimator), p);
     }
     return nullptr;
+}
+
+std::optional<GyroBiasSource> parse_gyro_bias_source(std::string_view name) {
+    if (name == "start") return GyroBiasSource::start;
+    if (name == "rests") return GyroBiasSource::rests;
+    return std::nullopt;
+}
+
+GyroBiasSource default_gyro_bias_source(Vehicle v) noexcept {
+    return v == Vehicle::foot ? GyroBiasSource::rests : GyroBiasSource::start;
+}
+
+std::vector<NavState> navigate_offline(std::string_view nav, std::unique_ptr<Estimator> estimator, Vehicle v,
+                                       std::vector<ImuSample> samples, GyroBiasSource source,
+                                       const Eigen::Quaterniond& mounting, double gyro_bias_prior_sigma_rads) {
+    const double rate_hz = estimate_rate_hz(samples);
+    if (source == GyroBiasSource::rests && nav == "strapdown") {
+        NavigatorParams p = strapdown_params(v, rate_hz);
+        p.mounting = mounting;
+        p.gyro_bias_prior_sigma_rads = gyro_bias_prior_sigma_rads;
+        if (const auto bias = gyro_bias_from_rests(samples, p, gyro_bias_prior_sigma_rads)) {
+            for (ImuSample& s : samples) s.gyro_rads -= bias->at(s.t_s);  // sensor frame, as the rests read it
+            p.learn_starting_rest_gyro_bias = false;
+            Navigator navigator(std::move(estimator), p);
+            return navigate_recording(navigator, samples);
+        }
+    }
+    auto pipeline = make_pipeline(nav, std::move(estimator), v, rate_hz, mounting, gyro_bias_prior_sigma_rads);
+    if (!pipeline) return {};
+    return navigate_recording(*pipeline, samples);
 }
 
 double estimate_rate_hz(const std::vector<ImuSample>& samples) {

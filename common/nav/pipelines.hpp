@@ -44,6 +44,29 @@ std::unique_ptr<NavPipeline> make_pipeline(std::string_view nav, std::unique_ptr
                                            const Eigen::Quaterniond& mounting = Eigen::Quaterniond::Identity(),
                                            double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity());
 
+/// Where the offline `navigate` takes the gyro bias from (`--bias-from`).
+enum class GyroBiasSource {
+    start,  ///< the rest the recording starts in, as the live node does (the Navigator's own)
+    rests,  ///< every rest the whole recording shows: its leading and trailing one (gyro_bias_from_rests())
+};
+
+std::optional<GyroBiasSource> parse_gyro_bias_source(std::string_view name);
+
+/// `navigate`'s default: `rests` for the foot (a walk may start with the foot already creeping
+/// into its first step, which no test of the starting rest alone can tell from bias, and ends
+/// standing), `start` otherwise (docs/notes-foot.md, "Gyro bias from every rest", measures both on the board).
+GyroBiasSource default_gyro_bias_source(Vehicle v) noexcept;
+
+/// Offline: the recording navigated with the gyro bias from `source`. For `rests` with the
+/// strapdown pipeline and a valid rest, each sample has the bias at its time taken off and the
+/// Navigator learns none from its starting rest (stops still refine it where the profile
+/// does); otherwise (no valid rest, the thesis pipeline, `start`) exactly make_pipeline() and
+/// navigate_recording(). The other arguments as make_pipeline's.
+std::vector<NavState> navigate_offline(std::string_view nav, std::unique_ptr<Estimator> estimator, Vehicle v,
+                                       std::vector<ImuSample> samples, GyroBiasSource source,
+                                       const Eigen::Quaterniond& mounting = Eigen::Quaterniond::Identity(),
+                                       double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity());
+
 /// Median rate of a recording from its time stamps [Hz] (robust to jitter and repeated times).
 double estimate_rate_hz(const std::vector<ImuSample>& samples);
 

@@ -1,6 +1,7 @@
 # Sources of common/nav.
 list(APPEND RECKON_MODULE_SOURCES
   nav/gait_zero_velocity_detector.cpp
+  nav/gyro_bias_from_rests.cpp
   nav/gyro_bias_prior.cpp
   nav/mag_aid_gate.cpp
   nav/mag_disturbance_check.cpp

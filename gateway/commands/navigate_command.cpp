@@ -30,12 +30,15 @@ NavigateCommand::NavigateCommand(CLI::App& app)
     sub_->add_option("--mounting", mounting_, "sensor-to-vehicle rotation ROLL,PITCH,YAW in degrees (default 0,0,0: x forward, z up)");
     sub_->add_option("--calibration", calibration_, "calibration JSON (reckon-gateway calibrate) applied to every sample");
     sub_->add_flag("--no-mag", no_mag_, "ignore the magnetometer: heading starts at 0");
+    sub_->add_option("--bias-from", bias_from_,
+                     "gyro bias from the recording's starting rest only (start, as the live node) or from its "
+                     "leading and trailing rests, interpolated (rests); default: rests for foot, else start");
 }
 
 int NavigateCommand::run() {
-    std::unique_ptr<NavPipeline> pipeline;
     Eigen::Quaterniond mounting = Eigen::Quaterniond::Identity();
     Vehicle vehicle = Vehicle::board;
+    GyroBiasSource bias_source = GyroBiasSource::start;
     try {
         if (input_.empty()) throw UsageError("--input is required");
         if (output_.empty()) throw UsageError("--output is required");
@@ -52,6 +55,12 @@ int NavigateCommand::run() {
             throw UsageError("--algorithm: unknown algorithm '" + algorithm_ + "' (known: " + known + ")");
         }
         if (no_mag_ && !info->has_imu_variant()) throw UsageError(algorithm_ + " needs the magnetometer: it has no --no-mag variant");
+        bias_source = default_gyro_bias_source(vehicle);
+        if (!bias_from_.empty()) {
+            const auto b = parse_gyro_bias_source(bias_from_);
+            if (!b) throw UsageError("--bias-from '" + bias_from_ + "': expected start or rests");
+            bias_source = *b;
+        }
         if (nav_ != "strapdown" && nav_ != "thesis") throw UsageError("--nav '" + nav_ + "': expected strapdown or thesis");
         if (!mounting_.empty()) {
             const auto m = parse_mounting_deg(mounting_);
@@ -92,10 +101,11 @@ int NavigateCommand::run() {
     }
 
     // A calibration with a gyro part leaves a small, known residual bias: the navigator weighs
-    // the starting rest against it instead of trusting the rest alone.
-    pipeline = make_pipeline(nav_, build_estimator(algorithm_, !no_mag_), vehicle, estimate_rate_hz(rec.samples), mounting,
-                             gyro_bias_prior_sigma_rads(calibration));
-    const std::vector<NavState> track = navigate_recording(*pipeline, rec.samples);
+    // the rests against it instead of trusting them alone. Offline the whole recording is here,
+    // so the bias may come from its trailing rest too (--bias-from).
+    const std::vector<NavState> track = navigate_offline(nav_, build_estimator(algorithm_, !no_mag_), vehicle,
+                                                         std::move(rec.samples), bias_source, mounting,
+                                                         gyro_bias_prior_sigma_rads(calibration));
 
     try {
         PartialFile out(output_, "--output");

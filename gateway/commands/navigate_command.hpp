@@ -17,6 +17,7 @@ public:
 private:
     CLI::App* sub_;
     std::string input_, output_, algorithm_, nav_ = "strapdown", vehicle_ = "board", mounting_, calibration_;
+    std::string bias_from_;  ///< --bias-from; empty: the vehicle's default
     bool no_mag_ = false;
 };
 

@@ -26,12 +26,12 @@ constexpr const char* kFootAlgorithm = "madgwick";
 
 ImuRecording read_walk(const std::string& file) { return parse_imu_csv(testing::read_test_data("real/" + file)); }
 
-std::vector<NavState> navigate_foot(const ImuRecording& rec,
+// `source`: navigate's default for the foot, the bias from the leading and trailing rests
+// (docs/notes-foot.md, "Gyro bias from every rest"); `start` is the live node's.
+std::vector<NavState> navigate_foot(const ImuRecording& rec, GyroBiasSource source = GyroBiasSource::rests,
                                     double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity()) {
-    auto pipeline = make_pipeline("strapdown", build_estimator(kFootAlgorithm, false), Vehicle::foot,
-                                  estimate_rate_hz(rec.samples), Eigen::Quaterniond::Identity(),
-                                  gyro_bias_prior_sigma_rads);
-    return navigate_recording(*pipeline, rec.samples);
+    return navigate_offline("strapdown", build_estimator(kFootAlgorithm, false), Vehicle::foot, rec.samples, source,
+                            Eigen::Quaterniond::Identity(), gyro_bias_prior_sigma_rads);
 }
 
 struct TrackError {
@@ -74,29 +74,31 @@ TrackError pyshoe_error(const ImuRecording& rec, const std::vector<NavState>& tr
     return e;
 }
 
-TrackError navigate_pyshoe(const std::string& file,
+TrackError navigate_pyshoe(const std::string& file, GyroBiasSource source = GyroBiasSource::rests,
                            double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity()) {
     const ImuRecording rec = read_walk(file);
     if (rec.position_truth.size() != rec.samples.size()) throw std::runtime_error(file + ": no truth column");
-    return pyshoe_error(rec, navigate_foot(rec, gyro_bias_prior_sigma_rads));
+    return pyshoe_error(rec, navigate_foot(rec, source, gyro_bias_prior_sigma_rads));
 }
 
-// Each PyShoe trial pinned at its measured ARMSE with a margin of about 20 % (docs/notes-foot.md).
-// Tuning trials (the foot detector's window, floor and threshold were chosen on them): walk_a
-// and run_a. The previous fixed-threshold detector measured 0.051 and 0.135 m; PyShoe's own LSTM
-// detector 0.043 and 0.051 m.
+// Each PyShoe trial pinned at its measured ARMSE with a margin of about 20 % (docs/notes-foot.md),
+// navigated as `navigate --vehicle foot` does by default: the gyro bias from the leading and
+// trailing rests ("Gyro bias from every rest"; the figure with the starting rest alone, the
+// live node's rule, in brackets). Tuning trials (the foot detector's window, floor and threshold
+// were chosen on them): walk_a and run_a. The previous fixed-threshold detector measured 0.051
+// and 0.135 m; PyShoe's own LSTM detector 0.043 and 0.051 m.
 
 TEST(RealWalks, PyShoeWalkATuning) {
     const TrackError e = navigate_pyshoe("pyshoe_walk_a.csv.gz");
     ASSERT_GT(e.points, 1000u);
-    EXPECT_LE(e.armse_m, 0.035);  // measured 0.028 m
+    EXPECT_LE(e.armse_m, 0.033);  // measured 0.0270 m (starting rest only: 0.0279 m)
     EXPECT_GT(e.armse_m, 0.0);
 }
 
 TEST(RealWalks, PyShoeRunATuning) {
     const TrackError e = navigate_pyshoe("pyshoe_run_a.csv.gz");
     ASSERT_GT(e.points, 1000u);
-    EXPECT_LE(e.armse_m, 0.04);  // measured 0.032 m
+    EXPECT_LE(e.armse_m, 0.039);  // measured 0.0322 m (starting rest only: 0.0320 m)
 }
 
 // Validation trials: never used to choose a parameter.
@@ -106,23 +108,33 @@ TEST(RealWalks, PyShoeFastRunBValidationNoLongerDiverges) {
     // by 1-2 m/s^2 and rolls at 0.2-0.5 rad/s) and the track diverged: ARMSE 4.6 m.
     const TrackError e = navigate_pyshoe("pyshoe_run_b.csv.gz");
     ASSERT_GT(e.points, 1000u);
-    EXPECT_LE(e.armse_m, 0.05);  // measured 0.038 m (PyShoe's LSTM detector: 0.049 m)
+    // Measured 0.0470 m (starting rest only: 0.0380 m; PyShoe's LSTM detector: 0.049 m): its
+    // trailing rest is 0.18 s of a foot still settling, refuted by the still test, and counts
+    // by its wander (a third against the starting rest's).
+    EXPECT_LE(e.armse_m, 0.057);
 }
 
 TEST(RealWalks, PyShoeShuffleAValidation) {
     const TrackError e = navigate_pyshoe("pyshoe_shuffle_a.csv.gz");
     ASSERT_GT(e.points, 1000u);
-    EXPECT_LE(e.armse_m, 0.07);  // measured 0.054 m (fixed threshold 0.31 m; LSTM 0.040 m)
+    EXPECT_LE(e.armse_m, 0.027);  // measured 0.0220 m (starting rest only 0.0378 m; fixed threshold 0.31 m; LSTM 0.040 m)
 }
 
 TEST(RealWalks, PyShoeWalkBValidation) {
-    // Above the 0.15 m: the recording starts with the foot already turning by 1-2 deg/s,
-    // and the gyro bias the pipeline takes from that "rest" is off by 1.4 deg/s about the
-    // vertical; with the bias the trial's own final rest gives, the same detector scores 0.075 m
-    // (docs/notes-foot.md). Pinned so that it does not get worse unnoticed.
+    // The recording starts with the foot already turning by 1-2 deg/s: no rest at its start
+    // passes the detector, and the starting-rest rule (the live node's) takes its bias from that
+    // creep, off by 1.4 deg/s about the vertical. Offline the final rest gives it.
     const TrackError e = navigate_pyshoe("pyshoe_walk_b.csv.gz");
     ASSERT_GT(e.points, 1000u);
-    EXPECT_LE(e.armse_m, 0.32);  // measured 0.267 m (fixed threshold 0.18 m; LSTM 0.077 m)
+    EXPECT_LE(e.armse_m, 0.09);  // measured 0.0744 m (fixed threshold 0.18 m; LSTM 0.077 m)
+    EXPECT_LE(e.armse_m, 0.15);  // the target
+}
+
+TEST(RealWalks, PyShoeWalkBValidationWithTheLiveStartingRestRule) {
+    // `--bias-from start`, what the node can do live: pinned so that it does not get worse
+    // unnoticed (above the 0.15 m; docs/notes-foot.md).
+    const TrackError e = navigate_pyshoe("pyshoe_walk_b.csv.gz", GyroBiasSource::start);
+    EXPECT_LE(e.armse_m, 0.35);  // measured 0.291 m
 }
 
 // The PyShoe IMU is factory-calibrated (a LORD MicroStrain 3DM-GX3-25 per tests/data/real's
@@ -134,19 +146,21 @@ TEST(RealWalks, PyShoeWalkBValidation) {
 constexpr double kPyShoeGyroBiasSigma_rads = 0.2 * std::numbers::pi / 180.0;
 
 TEST(RealWalks, PyShoeWithTheCalibratedImusPrior) {
-    EXPECT_LE(navigate_pyshoe("pyshoe_walk_a.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.035);  // 0.0283 m
-    EXPECT_LE(navigate_pyshoe("pyshoe_run_a.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.04);    // 0.0320 m
-    // Validation: walk_b 0.267 -> 0.228 m, still above the 0.15 m; shuffle_a 0.038 -> 0.033 m.
-    EXPECT_LE(navigate_pyshoe("pyshoe_walk_b.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.26);
-    EXPECT_LE(navigate_pyshoe("pyshoe_shuffle_a.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.04);
-    EXPECT_LE(navigate_pyshoe("pyshoe_run_b.csv.gz", kPyShoeGyroBiasSigma_rads).armse_m, 0.045);  // 0.0367 m
+    EXPECT_LE(navigate_pyshoe("pyshoe_walk_a.csv.gz", GyroBiasSource::start, kPyShoeGyroBiasSigma_rads).armse_m, 0.035);  // 0.0283 m
+    EXPECT_LE(navigate_pyshoe("pyshoe_run_a.csv.gz", GyroBiasSource::start, kPyShoeGyroBiasSigma_rads).armse_m, 0.04);    // 0.0320 m
+    // With the starting-rest rule (the live node's; offline, the rests give walk_b 0.074 m).
+    // Validation: walk_b 0.291 -> 0.228 m, still above the 0.15 m; shuffle_a 0.038 -> 0.033 m.
+    EXPECT_LE(navigate_pyshoe("pyshoe_walk_b.csv.gz", GyroBiasSource::start, kPyShoeGyroBiasSigma_rads).armse_m, 0.26);
+    EXPECT_LE(navigate_pyshoe("pyshoe_shuffle_a.csv.gz", GyroBiasSource::start, kPyShoeGyroBiasSigma_rads).armse_m, 0.04);
+    EXPECT_LE(navigate_pyshoe("pyshoe_run_b.csv.gz", GyroBiasSource::start, kPyShoeGyroBiasSigma_rads).armse_m, 0.045);  // 0.0367 m
 }
 
 TEST(RealWalks, NoPyShoeTrialDiverges) {
     // Diverging: a track whose error keeps growing once stances are missed (run_b with the fixed
     // threshold: 4.6 m ARMSE). The median over the last quarter, not the worst moment: the VICON
-    // truth holds and then jumps where the markers were occluded (0.8 m once in walk_a). walk_b's
-    // error does grow, slowly, with the heading drift its start bias causes (0.56 m late).
+    // truth holds and then jumps where the markers were occluded (0.8 m once in walk_a). Under
+    // the starting-rest rule walk_b's error grows with the heading drift its start bias causes
+    // (0.56 m late); with the bias from its final rest, 0.11 m.
     for (const char* file : {"pyshoe_walk_a.csv.gz", "pyshoe_walk_b.csv.gz", "pyshoe_run_a.csv.gz",
                              "pyshoe_run_b.csv.gz", "pyshoe_shuffle_a.csv.gz"}) {
         const TrackError e = navigate_pyshoe(file);
@@ -162,10 +176,12 @@ TEST(RealWalks, XioShortWalkLoopValidation) {
     for (std::size_t i = 1; i < track.size(); ++i) distance_m += (track[i].pos_m - track[i - 1].pos_m).norm();
     EXPECT_GT(distance_m, 20.0);  // about 25 m walked: the walk was tracked at all
     EXPECT_LT(distance_m, 30.0);
-    // The loop ends where it started. Measured 0.137 m of 24.3 m (0.56 %: 0.101 m horizontally,
-    // 0.092 m vertically), above the 0.5 % (the fixed threshold: 0.092 m, 0.38 %).
-    EXPECT_LE(track.back().pos_m.norm(), 0.0065 * distance_m);
-    EXPECT_LE(track.back().pos_m.head<2>().norm(), 0.005 * distance_m);
+    // The loop ends where it started. Measured 0.142 m of 24.3 m (0.585 %: 0.107 m, 0.443 %
+    // horizontally), above the 0.5 %; with the starting rest alone 0.137 m (0.563 %,
+    // 0.416 % horizontally): its 0.34 s final rest is refuted by the still test and counts by
+    // its wander, a seventh against the 13.5 s starting rest (the fixed threshold: 0.38 %).
+    EXPECT_LE(track.back().pos_m.norm(), 0.007 * distance_m);
+    EXPECT_LE(track.back().pos_m.head<2>().norm(), 0.0053 * distance_m);
 }
 
 }  // namespace
