@@ -31,6 +31,9 @@ std::optional<RestGyroBias> edge_rest_gyro_bias(const std::vector<ImuSample>& sa
     // Find the rest: the indices (in scan order) of its finite samples until the first motion.
     std::vector<std::size_t> rest;
     Eigen::Vector3d mean{0, 0, 0};
+    // Local gravity as the accelerometer reads it at this rest (its scale error included): the
+    // mean specific-force norm so far. Standard gravity would call the rest of an accelerometer
+    // 2 % off scale (the MPU-9250 allows 3 %) moving at the first verdict.
     double gravity = 0.0;
     bool moved = false;
     for (std::size_t k = 0; k < samples.size(); ++k) {
@@ -39,10 +42,10 @@ std::optional<RestGyroBias> edge_rest_gyro_bias(const std::vector<ImuSample>& sa
         if (!raw.gyro_rads.allFinite() || !raw.acc_mps2.allFinite()) continue;
         rest.push_back(i);
         mean += (raw.gyro_rads - mean) / static_cast<double>(rest.size());
+        gravity += (raw.acc_mps2.norm() - gravity) / static_cast<double>(rest.size());
         ImuSample s = raw;
         s.gyro_rads = raw.gyro_rads - mean;  // as the Navigator feeds its detector in the starting rest
         const bool still = detector->update(s, gravity > 0.0 ? gravity : kStandardGravity_mps2);
-        if (detector->ready() && gravity == 0.0) gravity = detector->mean_acc_norm_mps2();
         if (detector->ready() && !still) {
             moved = true;
             rest.pop_back();

@@ -178,6 +178,29 @@ TEST(GyroBiasFromRests, NoRestNoSchedule) {
     EXPECT_FALSE(gyro_bias_from_rests({}, foot_params()));
 }
 
+TEST(GyroBiasFromRests, RestOfAnAccelerometerOffScaleIsARest) {
+    // A board at 20 Hz whose accelerometer reads 2.4 % low (the MPU-9250 allows 3 %): judged
+    // against standard gravity its first window would be "moving"; against its own it is still.
+    const NavigatorParams p = strapdown_params(Vehicle::board, 20.0);
+    const Eigen::Vector3d b(0.01, -0.07, 0.002);
+    std::vector<ImuSample> samples;
+    std::mt19937 rng(3);
+    std::normal_distribution<double> noise(0.0, 0.002);
+    for (int i = 0; i < 200; ++i) {
+        ImuSample s;
+        s.t_s = i * 0.05;
+        const bool pushing = s.t_s >= 3.0 && s.t_s < 6.0;
+        s.gyro_rads = b + Eigen::Vector3d(noise(rng), noise(rng), pushing ? 0.3 : noise(rng));
+        s.acc_mps2 = Eigen::Vector3d(pushing ? 1.5 : noise(rng), noise(rng), 9.57 + noise(rng));
+        samples.push_back(s);
+    }
+    const auto leading = edge_rest_gyro_bias(samples, p, false);
+    ASSERT_TRUE(leading);
+    EXPECT_GT(leading->end_t_s, 1.5);  // the rest lasts 3 s; its last 0.8 s (the look-back) are left out
+    EXPECT_LT(leading->end_t_s, 3.0);
+    EXPECT_LT((leading->mean_rads - b).cwiseAbs().maxCoeff(), 0.002);
+}
+
 TEST(GyroBiasFromRests, StillRecordingIsOneRestAndNonFiniteSamplesAreSkipped) {
     Walk w;
     w.strides = 0;
