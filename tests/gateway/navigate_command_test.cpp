@@ -143,6 +143,32 @@ TEST_F(NavigateCommandTest, EveryPipelineVehicleAndNoMagRuns) {
     }
 }
 
+TEST_F(NavigateCommandTest, BiasFromChoosesTheRestsTheGyroBiasComesFrom) {
+    // Which rests give the gyro bias reaches the pipeline: the foot's default is the leading and
+    // trailing rests, the board's the starting rest alone (the accuracy of each is pinned in
+    // tests/common/real_walks_test.cpp and gyro_bias_from_rests_test.cpp).
+    const auto track = [&](std::vector<std::string> extra) {
+        std::vector<std::string> args = {"--input", run_csv, "--no-mag", "--output", path("t.csv")};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const Outcome r = navigate(args);
+        EXPECT_EQ(r.status, 0) << r.err;
+        return read_track(path("t.csv"));
+    };
+    const auto same = [](const std::vector<TrackRow>& a, const std::vector<TrackRow>& b) {
+        if (a.size() != b.size()) return false;
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            if (a[i].x != b[i].x || a[i].y != b[i].y || a[i].qz != b[i].qz) return false;
+        }
+        return true;
+    };
+    const auto foot_default = track({"--vehicle", "foot"});
+    EXPECT_TRUE(same(foot_default, track({"--vehicle", "foot", "--bias-from", "rests"})));
+    EXPECT_FALSE(same(foot_default, track({"--vehicle", "foot", "--bias-from", "start"})));
+    const auto board_default = track({});
+    EXPECT_TRUE(same(board_default, track({"--bias-from", "start"})));
+    EXPECT_FALSE(same(board_default, track({"--bias-from", "rests"})));
+}
+
 TEST_F(NavigateCommandTest, NoMagStartsWithHeadingZero) {
     const Outcome r = navigate({"--input", run_csv, "--no-mag", "--output", path("t.csv")});
     ASSERT_EQ(r.status, 0) << r.err;
@@ -181,6 +207,7 @@ TEST_F(NavigateCommandTest, UsageErrorsExitTwoNamingTheFlag) {
         {{"--input", run_csv, "--output", path("t.csv"), "--mounting", "0,x,90"}, "--mounting"},
         {{"--input", run_csv, "--output", path("t.csv"), "--algorithm", "famc", "--no-mag"}, "magnetometer"},
         {{"--input", run_csv, "--output", run_csv}, "--output"},
+        {{"--input", run_csv, "--output", path("t.csv"), "--bias-from", "end"}, "--bias-from"},
     };
     for (const auto& [args, needle] : cases) {
         const Outcome r = navigate(args);
