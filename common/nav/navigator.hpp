@@ -2,6 +2,7 @@
 
 #include "common/fusion/estimator.hpp"
 #include "common/nav/gait_zero_velocity_detector.hpp"
+#include "common/nav/gyro_bias_prior.hpp"
 #include "common/nav/mag_aid_gate.hpp"
 #include "common/nav/mag_disturbance_check.hpp"
 #include "common/nav/nav_pipeline.hpp"
@@ -63,6 +64,10 @@ struct NavigatorParams {
     /// unless that mean exceeds this: then the sensor was not at rest [rad/s] (0.2: 11 deg/s,
     /// twice the MPU-9250's initial tolerance).
     double max_initial_gyro_bias_rads = 0.2;
+    /// false: the samples arrive with the gyro bias already taken off (the offline `navigate`
+    /// takes it from the recording's rests, gyro_bias_from_rests()), and the starting rest
+    /// teaches none; stops still refine it (gyro_bias_learning_rate).
+    bool learn_starting_rest_gyro_bias = true;
     /// Finite when the samples arrive gyro-calibrated (a still-mean bias already taken off): the
     /// bias left at the start is then zero to within this, one sigma per axis [rad/s] (see
     /// calibrated_gyro_bias_sigma_rads()). The starting rest's mean is then weighed against that
@@ -163,6 +168,8 @@ private:
     Eigen::Vector3d initial_gyro_mean_{0, 0, 0};
     Eigen::Vector3d initial_gyro_m2_{0, 0, 0};
     std::size_t initial_gyro_count_ = 0;
+    /// The starting rest's block means: whether it read a constant bias plus white noise.
+    RestBlockMeans initial_gyro_blocks_;
     Eigen::Vector3d initial_acc_mean_{0, 0, 0};  ///< vehicle-frame specific force over the starting rest
     Eigen::Vector3d acc_offset_mps2_{0, 0, 0};   ///< the level-start offset (x, y; z is left to gravity)
     std::optional<SegmentCorrection> correction_;
