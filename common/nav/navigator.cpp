@@ -54,7 +54,7 @@ Eigen::Vector3d Navigator::constrained(const Eigen::Vector3d& v) const noexcept 
 void Navigator::forget_unconfirmed_start(ImuSample& s) noexcept {
     // The first motion: the delay line and this sample may already hold the start of the push
     // (the detector sees a smooth one late), and its acceleration and pitch rate would bias the
-    // starting rest's offset and gyro mean. Take them out of both means.
+    // starting rest's offset, gyro mean and gravity. Take them out of the means.
     const std::size_t capacity = delay_line_.size();
     const std::size_t n = initial_gyro_count_;
     const std::size_t m = delay_count_ + 1;
@@ -63,14 +63,17 @@ void Navigator::forget_unconfirmed_start(ImuSample& s) noexcept {
     const Eigen::Vector3d acc_read = s.acc_mps2 + acc_offset_mps2_;
     Eigen::Vector3d gyro_sum = gyro_read;
     Eigen::Vector3d acc_sum = acc_read;
+    double norm_sum = s.acc_mps2.norm();  // as the gravity mean took them (with the offset of their time)
     for (std::size_t i = 0; i < delay_count_; ++i) {
         const Delayed& d = delay_line_[(delay_head_ + i) % capacity];
         gyro_sum += d.gyro_vehicle_rads;
         acc_sum += d.acc_vehicle_mps2;
+        norm_sum += d.sample.acc_mps2.norm();
     }
     const double kept = static_cast<double>(n - m);
     const Eigen::Vector3d gyro_mean = (initial_gyro_mean_ * static_cast<double>(n) - gyro_sum) / kept;
     const Eigen::Vector3d acc_mean = (initial_acc_mean_ * static_cast<double>(n) - acc_sum) / kept;
+    gravity_mps2_ = (gravity_mps2_ * static_cast<double>(n) - norm_sum) / kept;
     if (params_.learn_starting_rest_gyro_bias && gyro_mean.norm() <= params_.max_initial_gyro_bias_rads) {
         if (!std::isfinite(params_.gyro_bias_prior_sigma_rads)) {
             gyro_bias_rads_ = gyro_mean;
@@ -152,6 +155,14 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
     }
     s.acc_mps2 = acc_vehicle - acc_offset_mps2_;
     if (raw.mag_uT) s.mag_uT = params_.mounting * *raw.mag_uT;
+    if (initial_rest_) {
+        // Local gravity as this accelerometer reads it (its scale error included): the mean
+        // specific-force norm of the starting rest so far, as the detector is fed it. Judged
+        // against standard gravity instead, the rest of an accelerometer 2.4 % low (our
+        // simulator's datasheet unit; the MPU-9250 allows 3 %) is 0.24 m/s^2 off, 'moving' at
+        // the first verdict, and the starting bias and offset would come from one window.
+        gravity_mps2_ += (s.acc_mps2.norm() - gravity_mps2_) / static_cast<double>(initial_gyro_count_);
+    }
 
     // The detector judges the window ending with this sample, before the estimator sees it, so
     // that the first moving sample is already kept from pulling the attitude.
@@ -244,7 +255,8 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
     state_.t_s = s.t_s;
     state_.q_body_to_enu = q;
 
-    if (detector_->ready() && (at_rest || gravity_mps2_ == 0.0)) {
+    // After the starting rest (whose mean it is until then), each stop refines it.
+    if (!initial_rest_ && detector_->ready() && (at_rest || gravity_mps2_ == 0.0)) {
         const double measured = detector_->mean_acc_norm_mps2();
         gravity_mps2_ = gravity_mps2_ == 0.0
                             ? measured

@@ -119,8 +119,9 @@ struct NavigatorParams {
 /// Dead reckoning, sample by sample: attitude from an estimator (aided by the accelerometer and
 /// magnetometer at rest, gyro-only in short motion, see NavigatorParams), gravity compensation,
 /// trapezoidal integration to velocity and position, and a zero-velocity reset whenever the
-/// detector sees the sensor at rest. Starts at rest (the first window is treated as a stop and
-/// gives the first estimate of local gravity, which absorbs the accelerometer's scale error).
+/// detector sees the sensor at rest. Starts at rest (the first window is treated as a stop; the
+/// starting rest's mean specific-force norm is local gravity as read, which absorbs the
+/// accelerometer's scale error, and its own windows are judged against it).
 class Navigator final : public NavPipeline {
 public:
     Navigator(std::unique_ptr<Estimator> estimator, const NavigatorParams& p);
@@ -154,7 +155,9 @@ private:
     std::unique_ptr<StanceDetector> detector_;
     NavState state_{};
     Eigen::Vector3d prev_acc_enu_{0, 0, 0};
-    double gravity_mps2_ = 0.0;  ///< 0 until the first full detector window
+    /// Local gravity as read [m/s^2]: the starting rest's mean specific-force norm, then refined at
+    /// stops (gravity_learning_rate); 0 before the first sample.
+    double gravity_mps2_ = 0.0;
     double moving_for_s_ = 0.0;  ///< time since the last zero-velocity update
     double still_for_s_ = 0.0;   ///< time the detector has said "still" without a break
     std::size_t rest_samples_ = 0;  ///< samples since the last moving one (this one included)

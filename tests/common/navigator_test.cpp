@@ -105,6 +105,55 @@ TEST(Navigator, StartsAtRestAtTheOriginAndIgnoresNonFiniteSamples) {
     EXPECT_EQ(nav.state().pos_m, before.pos_m);
 }
 
+TEST(Navigator, StartingRestOfAnAccelerometerReadingLowLastsTheWholeRest) {
+    // A board on our simulator's datasheet unit: the accelerometer reads 2.4 % low (0.24 m/s^2,
+    // five of the detector's acc sigmas), the gyro is 4 deg/s off, the level start reads a
+    // horizontal offset. It rests 2.3 s, then is pushed along x. Judged against standard gravity,
+    // the first window was 'moving' (0.35 s) and the bias and offset came from its 8 samples.
+    constexpr double kRate_hz = 20.0;
+    constexpr double kScale = 0.976;
+    constexpr double kRest_s = 2.3;
+    const Eigen::Vector3d gyro_bias(0.012, -0.068, -0.002);
+    const Eigen::Vector3d acc_offset(0.2, -0.15, 0.0);
+    constexpr double kGyroNoise_rads = 0.003;
+    constexpr double kAccNoise_mps2 = 0.01;
+    Navigator nav(make_estimator("madgwick"), strapdown_params(Vehicle::board, kRate_hz));
+    std::mt19937_64 rng(14);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    const auto noise = [&](double sigma) {
+        Eigen::Vector3d v;
+        for (int axis = 0; axis < 3; ++axis) v[axis] = sigma * unit(rng);
+        return v;
+    };
+    double first_motion_s = -1.0;
+    Eigen::Vector3d bias_then{0, 0, 0};
+    Eigen::Vector3d offset_then{0, 0, 0};
+    double gravity_then = 0.0;
+    for (int k = 0; k < static_cast<int>(4.0 * kRate_hz); ++k) {
+        ImuSample s;
+        s.t_s = k / kRate_hz;
+        const double push_mps2 = s.t_s >= kRest_s ? 1.0 : 0.0;
+        s.acc_mps2 = kScale * Eigen::Vector3d(push_mps2, 0.0, kStandardGravity_mps2) + acc_offset + noise(kAccNoise_mps2);
+        s.gyro_rads = gyro_bias + noise(kGyroNoise_rads);
+        s.mag_uT = Eigen::Vector3d(0, 29.5, -28.2);
+        nav.update(s, k ? 1.0 / kRate_hz : 0.0);
+        if (first_motion_s < 0.0 && !nav.state().stationary) {
+            first_motion_s = s.t_s;
+            bias_then = nav.gyro_bias_rads();
+            offset_then = nav.acc_offset_mps2();
+            gravity_then = nav.gravity_mps2();
+        }
+    }
+    ASSERT_GE(first_motion_s, kRest_s);
+    EXPECT_LE(first_motion_s, kRest_s + 0.5);  // the push is seen within about a window
+    // The confirmed rest (the rest less the samples the onset look-back may hold, 0.8 s): about
+    // 30 samples, so the means are within 4 sigma / sqrt(30) of the truth.
+    const double n = (kRest_s - 0.8) * kRate_hz;
+    EXPECT_LT((bias_then - gyro_bias).cwiseAbs().maxCoeff(), 4.0 * kGyroNoise_rads / std::sqrt(n));
+    EXPECT_LT((offset_then - acc_offset).head<2>().cwiseAbs().maxCoeff(), 4.0 * kAccNoise_mps2 / std::sqrt(n));
+    EXPECT_NEAR(gravity_then, kScale * kStandardGravity_mps2, 4.0 * kAccNoise_mps2 / std::sqrt(n));
+}
+
 TEST(Navigator, RestartTrackPutsPositionBackToOrigin) {
     const auto path = *sim::experiment_path("line-4");
     sim::SimulatedImu imu(path, sim::ImuErrorModel{}, 20.0, 1);
