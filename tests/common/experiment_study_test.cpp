@@ -130,11 +130,14 @@ TEST(ExperimentStudy, MadgwickThroughTheSameDefaultsAtItsMeasuredLevel) {
     // why the board's default is tilt (docs/orientation.md, "Choosing the default estimator").
     // It was 0.54 / 1.06 / 1.73 %, 3.05 % before the board aided only with samples of a
     // confirmed rest (docs/notes-board.md): a recursive filter has too little of a 1.5 s corner
-    // rest left to converge on after the turn.
+    // rest left to converge on after the turn. Since the starting rest is judged against its own
+    // gravity (docs/notes-rest.md): 0.72 / 1.25 / 4.55 %, worst experiment 2.78 %; the final rise
+    // is seed 1's squares (1.00 -> 26.8 %), which now runs away after a corner as seeds 3-4's
+    // squares already did (24-28 %), its track the same to 1 cm for the first 110 s.
     const Summary s = study(StudyOptions{}, "madgwick");
     EXPECT_LE(s.displacement_pct, 0.8);
     EXPECT_LE(s.turn_pct, 1.35);
-    EXPECT_LE(s.final_pct, 4.2);
+    EXPECT_LE(s.final_pct, 4.65);
     EXPECT_LE(s.worst_experiment_mean_pct, 3.0);
 }
 
