@@ -83,10 +83,11 @@ TEST(ExperimentStudy, StrapdownWithTheMagnetometerCalibratedMeetsAllTargets) {
     // simulated figure-eight, everything else as the datasheet unit comes (+-3 % accelerometer
     // scale, +-2 % cross-axis, +-60 mg offset, +-5 deg/s gyro bias); the strapdown pipeline with
     // its defaults (board: level start, tilt). Mean displacement <= 0.5 %, mean turn <= 1 %, no
-    // experiment over 1.5 %, mean final position <= 2 %. Seeds 1-4 measured 0.24 / 0.43 / 0.59 %,
-    // worst experiment 0.81 % (line-4's turn error), worst single run 1.36 % (before
+    // experiment over 1.5 %, mean final position <= 2 %. Seeds 1-4 measured 0.22 / 0.42 / 0.57 %,
+    // worst experiment 0.79 %, worst single run 1.34 % (0.24 / 0.43 / 0.59 %, 0.81 %, 1.36 % before
+    // the starting rest was judged against its own gravity, docs/notes-rest.md; before
     // docs/notes-board.md's fixes: 0.36 / 0.54 / 0.84 %, 0.88 %). Seeds 1-2 were tuning data for
-    // those fixes; seeds 3-8 chose nothing: 0.17 / 0.39 / 0.54 %. The thesis's best was 3.72 %.
+    // those fixes; seeds 3-8 chose nothing: 0.16 / 0.39 / 0.54 %. The thesis's best was 3.72 %.
     const Summary s = study(StudyOptions{});
     EXPECT_LE(s.displacement_pct, 0.3);
     EXPECT_LE(s.turn_pct, 0.5);

@@ -247,8 +247,9 @@ IndsimFigures navigate_indsim(int first_seed, int last_seed, bool with_dance = f
 TEST(Pipelines, BoardOnTheIndependentSimulatorTuningSeeds) {
     // Seeds 1-2 (tuning: the board defaults were chosen on them and on our seeds 1-2). Before
     // docs/notes-board.md's fixes: 1.19 / 1.71 / 3.43 %, legs 4.5 % mean, 25 % worst (square-28
-    // seed 1). Measured now: 0.24 / 0.46 / 0.64 %, worst run 0.44 %, legs 1.42 % mean, 3.19 %
-    // worst. The leg mean is above issue 14's 1 %: each seed's legs share one sign and size (the
+    // seed 1). Measured now: 0.24 / 0.47 / 0.65 %, worst run 0.44 %, legs 1.42 % mean, 3.19 %
+    // worst (0.24 / 0.46 / 0.64 % before the starting rest was judged against its own gravity,
+    // docs/notes-rest.md). The leg mean is above issue 14's 1 %: each seed's legs share one sign and size (the
     // unit's accelerometer scale, which a magnetometer calibration cannot see).
     const IndsimFigures f = navigate_indsim(1, 2);
     EXPECT_EQ(f.runs, 22);
@@ -263,7 +264,8 @@ TEST(Pipelines, BoardOnTheIndependentSimulatorTuningSeeds) {
 
 TEST(Pipelines, BoardOnTheIndependentSimulatorValidationSeeds) {
     // Seeds 3-4 chose nothing. Before: 1.29 / 1.82 / 3.90 %, legs 4.35 % mean, 21 % worst.
-    // Measured now: 0.25 / 0.36 / 0.56 %, worst run 0.38 %, legs 0.94 % mean, 2.98 % worst.
+    // Measured now: 0.24 / 0.36 / 0.55 %, worst run 0.38 %, legs 0.93 % mean, 2.98 % worst
+    // (0.25 / 0.36 / 0.56 %, legs 0.94 % before docs/notes-rest.md).
     const IndsimFigures f = navigate_indsim(3, 4);
     EXPECT_EQ(f.runs, 22);
     EXPECT_EQ(f.unmatched, 0);
