@@ -158,9 +158,10 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
     if (initial_rest_) {
         // Local gravity as this accelerometer reads it (its scale error included): the mean
         // specific-force norm of the starting rest so far, as the detector is fed it. Judged
-        // against standard gravity instead, the rest of an accelerometer 2.4 % low (our
-        // simulator's datasheet unit; the MPU-9250 allows 3 %) is 0.24 m/s^2 off, 'moving' at
-        // the first verdict, and the starting bias and offset would come from one window.
+        // against standard gravity instead, the rest of an accelerometer 2.3 % low (our
+        // simulator's seed-1 datasheet unit; the MPU-9250 allows 3 % of scale) is 0.23 m/s^2
+        // off, 'moving' at the first verdict (the test allows 0.12), and the starting bias and
+        // offset would come from that one window (docs/notes-rest.md).
         gravity_mps2_ += (s.acc_mps2.norm() - gravity_mps2_) / static_cast<double>(initial_gyro_count_);
     }
 
