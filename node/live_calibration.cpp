@@ -21,13 +21,11 @@ struct Failure : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-constexpr std::string_view kSimPrefix = "sim:";
-
-bool emulated(const ImuSetup& s) { return s.imu.rfind(kSimPrefix, 0) == 0; }
+bool emulated(const ImuSetup& s) { return s.imu.rfind(kSimulatedImuPrefix, 0) == 0; }
 
 // How long the emulated unit's motion lasts (calibration motions have a fixed length).
 double motion_duration_s(const std::string& imu) {
-    const auto e = sim::make_experiment(std::string_view(imu).substr(kSimPrefix.size()));
+    const auto e = sim::make_experiment(std::string_view(imu).substr(kSimulatedImuPrefix.size()));
     return e && e->kind == sim::ExperimentKind::calibration ? e->trajectory->duration_s() : 0.0;
 }
 

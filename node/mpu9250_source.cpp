@@ -19,8 +19,6 @@ bool mpu9250_rate_supported(double rate_hz) {
 
 namespace {
 
-constexpr std::string_view kSimPrefix = "sim:";
-
 // The simulated run the emulator serves: a ground experiment (the node pushed round it, for ever
 // for the closed shapes) or a calibration motion.
 std::shared_ptr<sim::SimulatedImu> simulated_run(const std::string& name, double rate_hz, std::uint64_t seed) {
@@ -45,13 +43,13 @@ Mpu9250Source::Mpu9250Source(const ImuSetup& setup) {
     config.use_magnetometer = setup.use_magnetometer;
     // The DLPF well below Nyquist at every rate, and wide enough for a board's turns.
     config.dlpf_bandwidth_hz = setup.rate_hz >= 400 ? 184 : setup.rate_hz >= 200 ? 92 : setup.rate_hz >= 100 ? 41 : 10;
-    if (setup.imu.rfind(kSimPrefix, 0) == 0) {
+    if (setup.imu.rfind(kSimulatedImuPrefix, 0) == 0) {
         if (setup.fast) {
             clock_ = std::make_unique<hw::ManualClock>();
         } else {
             clock_ = std::make_unique<hw::SteadyClock>();
         }
-        auto run = simulated_run(setup.imu.substr(kSimPrefix.size()), setup.rate_hz, setup.seed);
+        auto run = simulated_run(setup.imu.substr(kSimulatedImuPrefix.size()), setup.rate_hz, setup.seed);
         emulator_ = std::make_unique<hw::Mpu9250Emulator>(*clock_, [run] { return run->next(); });
         // On a manual clock only the INT line moves time on (each wait advances to the next
         // sample); in real time polling is what a board without the INT wire does.

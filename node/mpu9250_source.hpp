@@ -10,8 +10,12 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
 namespace reckon::node {
+
+/// The prefix of ImuSetup::imu that names an emulated MPU-9250 fed by the simulator.
+inline constexpr std::string_view kSimulatedImuPrefix = "sim:";
 
 /// Which IMU, on which bus, at which rate.
 struct ImuSetup {

@@ -1,6 +1,7 @@
 #include "common/calib/accel_dance.hpp"
 
 #include "common/calib/calibration_error.hpp"
+#include "common/calib/ellipsoid_fit.hpp"
 #include "common/calib/sphere_coverage.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -16,15 +17,6 @@
 
 namespace reckon {
 namespace {
-
-constexpr int kOffDiag[3][2] = {{0, 1}, {0, 2}, {1, 2}};
-
-template <class... Args>
-std::string format(const char* fmt, Args... args) {
-    char text[320];
-    std::snprintf(text, sizeof text, fmt, args...);
-    return text;
-}
 
 constexpr const char* kHow =
     "turn the sensor slowly by hand through every orientation (each axis up and down, and the directions "
@@ -58,7 +50,7 @@ AccelCalibration calibrate_accel_dance(std::span<const ImuSample> samples, const
     }
     const std::size_t n = samples.size();
     if (n < params.min_samples || n < 3) {
-        throw CalibrationRefused(format("only %zu samples, need %zu quasi-static ones: ", n, params.min_samples) + kHow);
+        throw CalibrationRefused(refusal_text("only %zu samples, need %zu quasi-static ones: ", n, params.min_samples) + kHow);
     }
     const double span_s = samples.back().t_s - samples.front().t_s;
     const double dt_s = span_s / static_cast<double>(n - 1);
@@ -84,7 +76,7 @@ AccelCalibration calibrate_accel_dance(std::span<const ImuSample> samples, const
         if (params.fit_lever_arm) lever.push_back((skew((b.gyro_rads - a.gyro_rads) / dt) + skew(w) * skew(w)) / params.gravity_mps2);
     }
     if (x.size() < params.min_samples) {
-        throw CalibrationRefused(format("only %zu quasi-static samples (turning at most %.1f rad/s, steadily), need %zu: ",
+        throw CalibrationRefused(refusal_text("only %zu quasi-static samples (turning at most %.1f rad/s, steadily), need %zu: ",
                                         x.size(), params.max_rate_rads, params.min_samples) +
                                  kHow);
     }
@@ -103,14 +95,14 @@ AccelCalibration calibrate_accel_dance(std::span<const ImuSample> samples, const
         }
         const double worst_deg = std::acos(std::clamp(worst_cos, -1.0, 1.0)) * 180.0 / std::numbers::pi;
         if (!(worst_deg <= params.max_axis_angle_deg)) {
-            throw CalibrationRefused(format("in the slow parts of the dance the sensor's %c%c axis came no closer than %.0f "
+            throw CalibrationRefused(refusal_text("in the slow parts of the dance the sensor's %c%c axis came no closer than %.0f "
                                             "deg to pointing up, need %.0f: ",
                                             worst % 2 == 0 ? '+' : '-', "xyz"[worst / 2], worst_deg, params.max_axis_angle_deg) +
                                      kHow);
         }
         const SphereCoverage c = sphere_coverage(x, centre, params.min_cell_samples);
         if (100.0 * c.fraction < params.min_coverage_percent) {
-            throw CalibrationRefused(format("the slow parts of the dance covered %.0f %% of directions, need %.0f %%: ",
+            throw CalibrationRefused(refusal_text("the slow parts of the dance covered %.0f %% of directions, need %.0f %%: ",
                                             100.0 * c.fraction, params.min_coverage_percent) +
                                      kHow);
         }
@@ -131,7 +123,7 @@ AccelCalibration calibrate_accel_dance(std::span<const ImuSample> samples, const
     const UnitEllipsoidFit fit = refine_unit_ellipsoid(x, start.ellipsoid, params.shape, params.max_iterations, lever);
     if (!fit.converged) throw CalibrationRefused(std::string("the ellipsoid fit did not converge: ") + kHow);
     if (!(fit.conditioning >= params.min_conditioning)) {
-        throw CalibrationRefused(format("the orientations leave the fit undetermined (conditioning %.2g < %.2g): ",
+        throw CalibrationRefused(refusal_text("the orientations leave the fit undetermined (conditioning %.2g < %.2g): ",
                                         fit.conditioning, params.min_conditioning) +
                                  kHow);
     }
@@ -144,21 +136,21 @@ AccelCalibration calibrate_accel_dance(std::span<const ImuSample> samples, const
                                     (scale + scale.transpose()) / 2.0, Eigen::EigenvaluesOnly)
                                     .eigenvalues();
     if (!(eig.minCoeff() >= params.min_scale && eig.maxCoeff() <= params.max_scale)) {
-        throw CalibrationRefused(format("the fit gave an implausible scale %.3f (outside %.2f..%.2f): ",
+        throw CalibrationRefused(refusal_text("the fit gave an implausible scale %.3f (outside %.2f..%.2f): ",
                                         eig.minCoeff() < params.min_scale ? eig.minCoeff() : eig.maxCoeff(),
                                         params.min_scale, params.max_scale) +
                                  kHow);
     }
     double cross = 0.0;
-    for (const auto& ab : kOffDiag) cross = std::max(cross, std::abs(scale(ab[0], ab[1])));
+    for (const auto& ab : kSymmetricOffDiagonal) cross = std::max(cross, std::abs(scale(ab[0], ab[1])));
     if (!(cross <= params.max_cross_axis)) {
-        throw CalibrationRefused(format("the fit gave an implausible cross-axis term %.3f (more than %.2f): ", cross,
+        throw CalibrationRefused(refusal_text("the fit gave an implausible cross-axis term %.3f (more than %.2f): ", cross,
                                         params.max_cross_axis) +
                                  kHow);
     }
 
     if (!(fit.lever.norm() <= params.max_lever_arm_m)) {
-        throw CalibrationRefused(format("the fit put the centre of the turn %.2f m from the sensor (more than %.1f): ",
+        throw CalibrationRefused(refusal_text("the fit put the centre of the turn %.2f m from the sensor (more than %.1f): ",
                                         fit.lever.norm(), params.max_lever_arm_m) +
                                  kHow);
     }

@@ -14,27 +14,15 @@
 #include <vector>
 
 namespace reckon {
-namespace {
-
-constexpr int kOffDiag[3][2] = {{0, 1}, {0, 2}, {1, 2}};
-
-template <class... Args>
-std::string format(const char* fmt, Args... args) {
-    char text[300];
-    std::snprintf(text, sizeof text, fmt, args...);
-    return text;
-}
-
-}  // namespace
 
 AccelCalibration calibrate_accel_ellipsoid(std::span<const ImuSample> samples, const AccelEllipsoidParams& params) {
     const std::vector<StillSegment> segments = find_still_segments(samples, params.still);
-    const std::string how = format("hold the sensor still for %.0f s in each of %d or more orientations spread over "
+    const std::string how = refusal_text("hold the sensor still for %.0f s in each of %d or more orientations spread over "
                                    "every direction (each axis up and down, and tilted between: the edges and corners "
                                    "of a cube), and redo",
                                    params.still.min_duration_s + params.still.window_s, params.min_orientations);
     if (segments.empty()) {
-        throw CalibrationRefused(format("no still period of %.1f s or more found: ", params.still.min_duration_s) + how);
+        throw CalibrationRefused(refusal_text("no still period of %.1f s or more found: ", params.still.min_duration_s) + how);
     }
     const double g = params.gravity_mps2;
 
@@ -48,7 +36,7 @@ AccelCalibration calibrate_accel_ellipsoid(std::span<const ImuSample> samples, c
     }
     const int orientations = static_cast<int>(directions.size());
     if (orientations < params.min_orientations) {
-        throw CalibrationRefused(format("only %d distinct still orientation%s found (%zu still period%s), need %d: ", orientations,
+        throw CalibrationRefused(refusal_text("only %d distinct still orientation%s found (%zu still period%s), need %d: ", orientations,
                                         orientations == 1 ? "" : "s", segments.size(), segments.size() == 1 ? "" : "s",
                                         params.min_orientations) +
                                  how);
@@ -73,7 +61,7 @@ AccelCalibration calibrate_accel_ellipsoid(std::span<const ImuSample> samples, c
     }
     const double conditioning = fit.conditioning;
     if (!(conditioning >= params.min_conditioning)) {
-        throw CalibrationRefused(format("the still orientations leave the fit undetermined (conditioning %.2g < %.2g: "
+        throw CalibrationRefused(refusal_text("the still orientations leave the fit undetermined (conditioning %.2g < %.2g: "
                                         "too alike, or all on one side): ",
                                         conditioning, params.min_conditioning) +
                                  how);
@@ -89,7 +77,7 @@ AccelCalibration calibrate_accel_ellipsoid(std::span<const ImuSample> samples, c
         pose_sum2 += r * r;
         if (r > max_pose) max_pose = r;
         if (r > params.max_pose_residual_mps2) {
-            throw CalibrationRefused(format("the still pose at %.1f-%.1f s is %.3f m/s^2 off the others' ellipsoid (more "
+            throw CalibrationRefused(refusal_text("the still pose at %.1f-%.1f s is %.3f m/s^2 off the others' ellipsoid (more "
                                             "than %.3f: it moved or was knocked): ",
                                             segments[i].start_s, segments[i].end_s, r, params.max_pose_residual_mps2) +
                                      how);
@@ -98,14 +86,14 @@ AccelCalibration calibrate_accel_ellipsoid(std::span<const ImuSample> samples, c
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> scale_eig(scale);
     const double smin = scale_eig.eigenvalues().minCoeff(), smax = scale_eig.eigenvalues().maxCoeff();
     if (!(smin >= params.min_scale && smax <= params.max_scale)) {
-        throw CalibrationRefused(format("the ellipsoid fit gave an implausible scale %.3f (outside %.2f..%.2f): ",
+        throw CalibrationRefused(refusal_text("the ellipsoid fit gave an implausible scale %.3f (outside %.2f..%.2f): ",
                                         smin < params.min_scale ? smin : smax, params.min_scale, params.max_scale) +
                                  how);
     }
     double cross = 0.0;
-    for (const auto& ab : kOffDiag) cross = std::max(cross, std::abs(scale(ab[0], ab[1])));
+    for (const auto& ab : kSymmetricOffDiagonal) cross = std::max(cross, std::abs(scale(ab[0], ab[1])));
     if (!(cross <= params.max_cross_axis)) {
-        throw CalibrationRefused(format("the ellipsoid fit gave an implausible cross-axis term %.3f (more than %.2f): ",
+        throw CalibrationRefused(refusal_text("the ellipsoid fit gave an implausible cross-axis term %.3f (more than %.2f): ",
                                         cross, params.max_cross_axis) +
                                  how);
     }

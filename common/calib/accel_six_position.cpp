@@ -40,22 +40,16 @@ double calibrated_norm(const Eigen::Vector3d& a, const Eigen::Vector3d& o, const
     return n;
 }
 
-template <class... Args>
-std::string format(const char* fmt, Args... args) {
-    char text[240];
-    std::snprintf(text, sizeof text, fmt, args...);
-    return text;
-}
 
 }  // namespace
 
 AccelCalibration calibrate_accel_six_position(std::span<const ImuSample> samples, const SixPositionParams& params) {
     const std::vector<StillSegment> segments = find_still_segments(samples, params.still);
-    const std::string how = format("hold the sensor still for %.0f s with each axis pointing up, then down (%.0f deg "
+    const std::string how = refusal_text("hold the sensor still for %.0f s with each axis pointing up, then down (%.0f deg "
                                    "at most off the vertical), and redo",
                                    params.still.min_duration_s + params.still.window_s, params.max_axis_angle_deg);
     if (segments.empty()) {
-        throw CalibrationRefused(format("no still period of %.1f s or more found: ", params.still.min_duration_s) + how);
+        throw CalibrationRefused(refusal_text("no still period of %.1f s or more found: ", params.still.min_duration_s) + how);
     }
 
     std::vector<Pose> poses;
@@ -85,7 +79,7 @@ AccelCalibration calibrate_accel_six_position(std::span<const ImuSample> samples
         std::string text = "only " + std::to_string(distinct) + " of 6 orientations found: missing " + missing;
         if (ignored > 0) {
             text += " (" + std::to_string(ignored) + " still period" + (ignored == 1 ? " was" : "s were") +
-                    format(" more than %.0f deg from every axis)", params.max_axis_angle_deg);
+                    refusal_text(" more than %.0f deg from every axis)", params.max_axis_angle_deg);
         }
         throw CalibrationRefused(text + ": " + how);
     }

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 namespace reckon {
 
@@ -11,6 +13,16 @@ class CalibrationRefused : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
 };
+
+/// printf-style text for a CalibrationRefused message: the numbers the user needs to redo it.
+template <class... Args>
+std::string refusal_text(const char* fmt, Args... args) {
+    const int n = std::snprintf(nullptr, 0, fmt, args...);
+    if (n <= 0) return {};
+    std::string text(static_cast<std::size_t>(n), '\0');
+    std::snprintf(text.data(), text.size() + 1, fmt, args...);
+    return text;
+}
 
 /// A calibration file (JSON) with a missing, mistyped or out-of-range field; the message names
 /// the key, e.g. "calibration: key 'mag.soft_iron' must be a 3x3 array of numbers".

@@ -10,8 +10,7 @@
 namespace reckon {
 namespace {
 
-// Off-diagonal entries of a symmetric 3x3 matrix, in parameter order.
-constexpr int kOffDiag[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+constexpr const auto& kOffDiag = kSymmetricOffDiagonal;  // short, for the index arithmetic below
 
 int unknowns(EllipsoidShape shape) { return shape == EllipsoidShape::symmetric ? 9 : 6; }
 

@@ -6,6 +6,9 @@
 
 namespace reckon {
 
+/// The off-diagonal entries (row, column) of a symmetric 3x3 matrix, in the solver's parameter order.
+inline constexpr int kSymmetricOffDiagonal[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+
 /// The ellipsoid solver shared by the magnetometer fit (mag_ellipsoid) and the accelerometer
 /// fits (accel_ellipsoid on still poses, accel_dance on a figure-eight).
 

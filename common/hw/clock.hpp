@@ -2,7 +2,15 @@
 
 #include <chrono>
 
+#include <cmath>
+#include <cstdint>
+
 namespace reckon::hw {
+
+/// A duration in seconds as the clock's nanoseconds, rounded to the nearest.
+inline std::chrono::nanoseconds seconds_to_ns(double s) {
+    return std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(s * 1e9)));
+}
 
 /// Time as the drivers see it: reset pulses, start-up delays and timeouts. Injected so that
 /// tests over emulators run on a manual clock and never really sleep.

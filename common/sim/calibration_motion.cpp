@@ -1,5 +1,7 @@
 #include "common/sim/calibration_motion.hpp"
 
+#include "common/sim/raised_cosine.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,17 +11,8 @@
 namespace reckon::sim {
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-// Raised-cosine progress over tau in [0, 1] (as GroundPath's turns): s(0) = 0, s(1) = 1, and
-// s' = 1 - cos(2 pi tau) and s'' both vanish at the ends.
-struct Progress {
-    double s, ds, dds;  // s, ds/dtau, d2s/dtau2
-};
-Progress progress(double tau) {
-    tau = std::clamp(tau, 0.0, 1.0);
-    return {tau - std::sin(kTwoPi * tau) / kTwoPi, 1.0 - std::cos(kTwoPi * tau), kTwoPi * std::sin(kTwoPi * tau)};
-}
+// The paths' raised-cosine progress (as GroundPath's turns), held at its ends outside [0, 1].
+Progress clamped_progress(double tau) { return raised_cosine_progress(std::clamp(tau, 0.0, 1.0)); }
 
 // Integral of s over [0, tau]: tau^2 / 2 + (cos(2 pi tau) - 1) / (2 pi)^2.
 double progress_integral(double tau) {
@@ -37,12 +30,12 @@ Envelope envelope(double u, double length, double ramp) {
     const double total = length - ramp;  // integral over the whole length
     if (u >= length) return {0.0, 0.0, 0.0, total};
     if (u < ramp) {
-        const Progress p = progress(u / ramp);
+        const Progress p = clamped_progress(u / ramp);
         return {p.s, p.ds / ramp, p.dds / (ramp * ramp), ramp * progress_integral(u / ramp)};
     }
     if (u <= length - ramp) return {1.0, 0.0, 0.0, 0.5 * ramp + (u - ramp)};
     const double w = length - u;
-    const Progress p = progress(w / ramp);
+    const Progress p = clamped_progress(w / ramp);
     return {p.s, -p.ds / ramp, p.dds / (ramp * ramp), total - ramp * progress_integral(w / ramp)};
 }
 
@@ -115,7 +108,7 @@ TruePose AccelCalibrationMotion::at(double t_s) const {
     }
     // Transition k: a turn about a fixed world axis, so the body rate has a fixed direction too.
     const double tau = (u - params_.hold_s) / params_.transition_s;
-    const Progress p = progress(tau);
+    const Progress p = clamped_progress(tau);
     const double angle = turn_angles_rad_[k];
     const Eigen::Vector3d& axis = turn_axes_enu_[k];
     pose.q_body_to_enu = (Eigen::Quaterniond(Eigen::AngleAxisd(angle * p.s, axis)) * orientations_[k]).normalized();

@@ -1,5 +1,6 @@
 #include "common/sim/magnetic_environment.hpp"
 
+#include "common/sim/splitmix64.hpp"
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,14 +19,8 @@ constexpr double kStandardGravity_mps2 = 9.80665;
 /// the sensor, so the floor is at z = -kDeckHeight_m.
 constexpr double kDeckHeight_m = 0.1;
 
-// The same spreading of one seed into independent streams as the IMU's (SplitMix64, Steele, Lea
-// and Flood 2014), with a stream of its own, so that the environment shifts no sensor draw.
-std::uint64_t splitmix64(std::uint64_t x) {
-    x += 0x9e3779b97f4a7c15ULL;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-    return x ^ (x >> 31);
-}
+// The same spreading of one seed into independent streams as the IMU's (splitmix64), with a
+// stream of its own, so that the environment shifts no sensor draw.
 constexpr std::uint64_t kFloorStream = 0x666c6f6f72ULL;  // "floor"
 constexpr std::uint64_t kMotorStream = 0x6d6f746f72ULL;  // "motor"
 

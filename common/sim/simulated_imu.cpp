@@ -1,5 +1,6 @@
 #include "common/sim/simulated_imu.hpp"
 
+#include "common/sim/splitmix64.hpp"
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -7,13 +8,6 @@
 namespace reckon::sim {
 namespace {
 
-// SplitMix64 (Steele, Lea and Flood 2014): spreads one seed into independent generator seeds.
-std::uint64_t splitmix64(std::uint64_t x) {
-    x += 0x9e3779b97f4a7c15ULL;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-    return x ^ (x >> 31);
-}
 constexpr std::uint64_t kUnitStream = 0x756e6974ULL;     // "unit"
 constexpr std::uint64_t kDriftStream = 0x6472696674ULL;  // "drift"
 

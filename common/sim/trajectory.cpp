@@ -1,6 +1,7 @@
 #include "common/sim/trajectory.hpp"
 
 #include "common/math/quaternion.hpp"
+#include "common/sim/raised_cosine.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,17 +10,6 @@
 
 namespace reckon::sim {
 namespace {
-
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-// Raised-cosine progress over tau in [0, 1]: s(0) = 0, s(1) = 1, and the rate s' = 1 - cos
-// starts and ends at zero, as does its derivative: no jump in speed or in acceleration.
-struct Progress {
-    double s, ds, dds;  // s, ds/dtau, d2s/dtau2
-};
-Progress progress(double tau) {
-    return {tau - std::sin(kTwoPi * tau) / kTwoPi, 1.0 - std::cos(kTwoPi * tau), kTwoPi * std::sin(kTwoPi * tau)};
-}
 
 // Distance fraction, and its first and second time derivatives, of a leg of `duration` that
 // speeds up over `ramp` with a half-cosine, cruises, and slows down symmetrically.
@@ -98,7 +88,7 @@ TruePose GroundPath::at_within(double t_s) const {
         if (t_s <= t0 + leg.duration_s || &leg == &legs_.back()) {
             const double tau = std::clamp((t_s - t0) / leg.duration_s, 0.0, 1.0);
             // Both profiles as fraction of the leg s, and its derivatives per second.
-            Progress p = progress(tau);
+            Progress p = raised_cosine_progress(tau);
             p.ds /= leg.duration_s;
             p.dds /= leg.duration_s * leg.duration_s;
             if (leg.kind == LegKind::roll) p = roll_progress(tau * leg.duration_s, leg.duration_s, leg.ramp_s);

@@ -33,7 +33,7 @@ std::string sensors_of(const EstimatorInfo& info) {
     return s;
 }
 
-void print_list(std::ostream& out) {
+void print_algorithms(std::ostream& out) {
     out << "algorithm      kind       sensors          parameters (default [IMU-only default] unit: meaning)\n";
     for (const EstimatorInfo& info : estimator_registry()) {
         out << std::left << std::setw(15) << info.name << std::setw(11) << (info.recursive ? "recursive" : "static")
@@ -100,7 +100,7 @@ FuseCommand::FuseCommand(CLI::App& app)
 
 int FuseCommand::run() {
     if (list_) {
-        print_list(std::cout);
+        print_algorithms(std::cout);
         return 0;
     }
     std::vector<Job> jobs;

@@ -93,7 +93,7 @@ std::filesystem::path normalised(const std::string& p) {
     return (ec ? std::filesystem::path(p) : abs).lexically_normal();
 }
 
-void print_list(std::ostream& out) {
+void print_experiments(std::ostream& out) {
     out << "experiment     kind          length_m  duration_s  vertices\n";
     for (const auto& name : sim::all_experiment_names()) {
         const auto e = sim::make_experiment(name);
@@ -129,7 +129,7 @@ SimulateCommand::SimulateCommand(CLI::App& app)
 
 int SimulateCommand::run() {
     if (list_) {
-        print_list(std::cout);
+        print_experiments(std::cout);
         return 0;
     }
     std::optional<sim::Experiment> experiment;

@@ -16,7 +16,6 @@ namespace {
 using namespace std::chrono_literals;
 namespace reg = mpu9250;
 
-constexpr double kStandardGravity_mps2 = 9.80665;
 
 std::string hex2(std::uint8_t v) {
     char buf[8];
@@ -32,9 +31,6 @@ std::int16_t le16(const std::uint8_t* p) {
     return static_cast<std::int16_t>(static_cast<std::uint16_t>((p[1] << 8) | p[0]));
 }
 
-std::chrono::nanoseconds seconds_to_ns(double s) {
-    return std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(s * 1e9)));
-}
 
 }  // namespace
 
@@ -210,7 +206,7 @@ std::error_code Mpu9250::init() {
     clock_.sleep_for(10ms);
 
     rate_hz_ = reg::INTERNAL_SAMPLE_RATE_HZ / (1.0 + rv.smplrt_div);
-    acc_mps2_per_lsb_ = kStandardGravity_mps2 * config_.accel_range_g / 2.0 / reg::ACCEL_LSB_PER_G_2G;
+    acc_mps2_per_lsb_ = reg::STANDARD_GRAVITY_MPS2 * config_.accel_range_g / 2.0 / reg::ACCEL_LSB_PER_G_2G;
     double gyro_lsb_per_dps = reg::GYRO_LSB_PER_DPS_250;
     switch (config_.gyro_range_dps) {
         case 500: gyro_lsb_per_dps = reg::GYRO_LSB_PER_DPS_500; break;

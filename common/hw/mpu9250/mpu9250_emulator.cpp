@@ -12,7 +12,6 @@ namespace reckon::hw {
 namespace {
 
 namespace reg = mpu9250;
-constexpr double kStandardGravity_mps2 = 9.80665;
 /// The kernel keeps 16 GPIO events per line; older ones are dropped.
 constexpr int kMaxQueuedEdges = 16;
 
@@ -178,7 +177,7 @@ void Mpu9250Emulator::take_sample() {
     ++samples_taken_;
 
     const int afs = (mpu_[reg::ACCEL_CONFIG] & reg::ACCEL_FS_SEL_MASK) >> reg::ACCEL_FS_SEL_SHIFT;
-    const double acc_lsb_per_mps2 = reg::ACCEL_LSB_PER_G_2G / static_cast<double>(1 << afs) / kStandardGravity_mps2;
+    const double acc_lsb_per_mps2 = reg::ACCEL_LSB_PER_G_2G / static_cast<double>(1 << afs) / reg::STANDARD_GRAVITY_MPS2;
     const int gfs = (mpu_[reg::GYRO_CONFIG] & reg::GYRO_FS_SEL_MASK) >> reg::GYRO_FS_SEL_SHIFT;
     constexpr double kGyroLsbPerDps[4] = {reg::GYRO_LSB_PER_DPS_250, reg::GYRO_LSB_PER_DPS_500, reg::GYRO_LSB_PER_DPS_1000,
                                           reg::GYRO_LSB_PER_DPS_2000};

@@ -93,6 +93,8 @@ inline constexpr std::uint8_t PWR_MGMT_1_CLKSEL_MASK = 0x07;
 inline constexpr std::uint8_t CLKSEL_AUTO_PLL = 0x01;  ///< PLL when ready, else internal 20 MHz
 
 // --- Sensitivity (PS-MPU-9250A-01, tables 1 and 2) ----------------------------------------------
+/// The g the accelerometer's LSB/g sensitivity is stated in (standard gravity) [m/s^2].
+inline constexpr double STANDARD_GRAVITY_MPS2 = 9.80665;
 inline constexpr double ACCEL_LSB_PER_G_2G = 16384.0;
 inline constexpr double GYRO_LSB_PER_DPS_250 = 131.0;
 inline constexpr double GYRO_LSB_PER_DPS_500 = 65.5;

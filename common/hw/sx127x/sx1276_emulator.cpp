@@ -19,8 +19,6 @@ constexpr nanoseconds kMinResetPulse = std::chrono::microseconds(100);
 // that a ManualClock (which does not move while we wait) costs little real time.
 constexpr nanoseconds kAirPollSlice = std::chrono::milliseconds(10);
 
-nanoseconds seconds_to_ns(double s) { return nanoseconds(static_cast<std::int64_t>(std::llround(s * 1e9))); }
-
 /// `start` + `airtime_ns` without overflowing (the air time comes from a datagram).
 nanoseconds end_of(nanoseconds start, std::uint64_t airtime_ns) {
     const auto room = static_cast<std::uint64_t>(nanoseconds::max().count() - std::max(start.count(), std::int64_t{0}));

@@ -1,0 +1,16 @@
+#pragma once
+
+#include <cstdint>
+
+namespace reckon::sim {
+
+/// SplitMix64 (Steele, Lea and Flood 2014): spreads one seed into independent generator seeds.
+/// The simulated IMU and the magnetic environment draw their streams through it.
+inline std::uint64_t splitmix64(std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+}
+
+}  // namespace reckon::sim
