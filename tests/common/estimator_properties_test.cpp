@@ -13,7 +13,7 @@
 #include <vector>
 
 namespace reckon {
-namespace {
+namespace estimator_properties_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 const Eigen::Vector3d kFieldEnu_uT(0.0, 29.453, -28.176);
@@ -184,5 +184,5 @@ TEST(Registry, ParameterErrorsNameTheKey) {
     EXPECT_DOUBLE_EQ(v.at("gain"), 0.033);  // the IMU variant's own default
 }
 
-}  // namespace
+}  // namespace estimator_properties_test
 }  // namespace reckon

@@ -12,7 +12,7 @@
 #include <vector>
 
 namespace reckon {
-namespace {
+namespace gait_zero_velocity_detector_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 constexpr double kG = 9.81;
 constexpr double kPi = std::numbers::pi;
@@ -255,5 +255,5 @@ TEST(GaitZeroVelocityDetector, OnlyTheFootProfileUsesIt) {
     EXPECT_FALSE(strapdown_params(Vehicle::free, 20.0).gait_zero_velocity.has_value());
 }
 
-}  // namespace
+}  // namespace gait_zero_velocity_detector_test
 }  // namespace reckon

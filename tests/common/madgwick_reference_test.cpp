@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace reckon::testing {
-namespace {
+namespace madgwick_reference_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 class MadgwickReference : public ::testing::TestWithParam<ReferenceCase> {};
 
@@ -19,5 +19,5 @@ const ReferenceCase kCases[] = {
 INSTANTIATE_TEST_SUITE_P(Ahrs, MadgwickReference, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<ReferenceCase>& info) { return info.param.variant; });
 
-}  // namespace
+}  // namespace madgwick_reference_test
 }  // namespace reckon::testing

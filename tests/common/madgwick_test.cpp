@@ -9,7 +9,7 @@
 #include <random>
 
 namespace reckon {
-namespace {
+namespace madgwick_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 const Eigen::Vector3d kFieldEnu_uT(0.0, 29.453, -28.176);
@@ -144,5 +144,5 @@ TEST(Registry, BuildsMadgwickByNameAndRefusesUnknown) {
     EXPECT_FALSE(estimator_names().empty());
 }
 
-}  // namespace
+}  // namespace madgwick_test
 }  // namespace reckon

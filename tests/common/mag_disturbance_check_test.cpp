@@ -20,7 +20,7 @@
 #include <random>
 
 namespace reckon {
-namespace {
+namespace mag_disturbance_check_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 const Eigen::Vector3d kEarthEnu_uT = sim::ImuErrorModel{}.mag_field_enu_uT;  // 40.8 uT, dip 43.7 deg
@@ -252,5 +252,5 @@ TEST(NavigatorOnADisturbedFloor, HeadingAcrossTheStopNextToSteelIsCarriedOnTheGy
     }
 }
 
-}  // namespace
+}  // namespace mag_disturbance_check_test
 }  // namespace reckon

@@ -5,7 +5,7 @@
 #include <numbers>
 
 namespace reckon {
-namespace {
+namespace quaternion_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -86,5 +86,5 @@ TEST(Quaternion, YawOfRotationAboutZ) {
     EXPECT_NEAR(yaw_rad(rotation_about_z(-2.5)), -2.5, 1e-12);
 }
 
-}  // namespace
+}  // namespace quaternion_test
 }  // namespace reckon

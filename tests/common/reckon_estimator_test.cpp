@@ -24,7 +24,7 @@
 #include <vector>
 
 namespace reckon {
-namespace {
+namespace reckon_estimator_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 const Eigen::Vector3d kFieldEnu_uT(0.0, 19.0, -45.0);  // north and down, |B| ~ 49 uT, dip ~ -67 deg
@@ -426,5 +426,5 @@ TEST(ReckonEstimator, RegistryBuildsBothVariantsWithTheirParameters) {
     EXPECT_FALSE(r->params().mag_disturbance_rejection);
 }
 
-}  // namespace
+}  // namespace reckon_estimator_test
 }  // namespace reckon

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 namespace reckon::testing {
-namespace {
+namespace recursive_reference_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 class RecursiveReference : public ::testing::TestWithParam<ReferenceCase> {};
 
@@ -84,5 +84,5 @@ TEST(RecursiveReferenceEkf, ekf_imu_ned) {
     expect_inclination_at_least_as_good(n);
 }
 
-}  // namespace
+}  // namespace recursive_reference_test
 }  // namespace reckon::testing

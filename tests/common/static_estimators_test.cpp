@@ -22,7 +22,7 @@
 #include <vector>
 
 namespace reckon {
-namespace {
+namespace static_estimators_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 const Eigen::Vector3d kFieldEnu_uT(0.0, 29.453, -28.176);  // Funchal-like, dip 43.73 deg down
@@ -523,5 +523,5 @@ TEST(MargEstimators, ImplausibleFieldIsTreatedExactlyAsAbsent) {
     }
 }
 
-}  // namespace
+}  // namespace static_estimators_test
 }  // namespace reckon

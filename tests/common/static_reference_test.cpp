@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 namespace reckon::testing {
-namespace {
+namespace static_reference_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 class StaticReference : public ::testing::TestWithParam<ReferenceCase> {};
 
@@ -50,5 +50,5 @@ TEST_P(StaticDefectiveReference, MeetsTheConsistentOptimum) {
 INSTANTIATE_TEST_SUITE_P(Ahrs, StaticDefectiveReference, ::testing::Values("quest", "flae", "oleq"),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
-}  // namespace
+}  // namespace static_reference_test
 }  // namespace reckon::testing

@@ -27,7 +27,7 @@
 #include <sstream>
 
 namespace reckon::gateway {
-namespace {
+namespace analyze_command_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 using testing::Outcome;
 
@@ -763,5 +763,5 @@ TEST(TruthShape, ReadsTheIndependentSimulatorsLegs) {
     }
 }
 
-}  // namespace
+}  // namespace analyze_command_test
 }  // namespace reckon::gateway

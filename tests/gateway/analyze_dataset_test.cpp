@@ -25,7 +25,7 @@
 #include <sstream>
 
 namespace reckon::gateway {
-namespace {
+namespace analyze_dataset_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 using testing::Outcome;
 
@@ -315,5 +315,5 @@ TEST(Dataset, LastTruthPosition) {
     }
 }
 
-}  // namespace
+}  // namespace analyze_dataset_test
 }  // namespace reckon::gateway

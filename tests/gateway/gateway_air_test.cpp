@@ -31,7 +31,7 @@
 #include <vector>
 
 namespace reckon::gateway {
-namespace {
+namespace gateway_air_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 namespace v1 = wire::v1;
 namespace http = boost::beast::http;
@@ -247,5 +247,5 @@ TEST(GatewayAir, AFullReceiveQueueDropsTheOldestFramesAndCountsThem) {
     EXPECT_EQ(store.fix_count(), 5);  // frames 1 and 8..11
 }
 
-}  // namespace
+}  // namespace gateway_air_test
 }  // namespace reckon::gateway

@@ -15,7 +15,7 @@
 #include <vector>
 
 namespace reckon::gateway {
-namespace {
+namespace gateway_app_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 namespace v1 = wire::v1;
 using namespace std::chrono_literals;
@@ -109,5 +109,5 @@ TEST(GatewayApp, AnswersAStatusWithAReceiptAndStoresWhatItAccepted) {
     EXPECT_EQ(store.take_downlink_counter(kNode), 1u);  // counter 0 went out with the receipt
 }
 
-}  // namespace
+}  // namespace gateway_app_test
 }  // namespace reckon::gateway

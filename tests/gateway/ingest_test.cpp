@@ -7,7 +7,7 @@
 #include <memory>
 
 namespace reckon::gateway {
-namespace {
+namespace ingest_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 namespace v1 = wire::v1;
 
@@ -399,5 +399,5 @@ TEST(IngestWithoutKeys, EveryFrameIsUnknownNode) {
     EXPECT_TRUE(store.nodes().empty());
 }
 
-}  // namespace
+}  // namespace ingest_test
 }  // namespace reckon::gateway

@@ -17,7 +17,7 @@
 #include <sstream>
 
 namespace reckon::gateway {
-namespace {
+namespace simulate_command_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 using testing::Outcome;
 
@@ -213,5 +213,5 @@ TEST_F(SimulateCommandTest, ListShowsEveryExperimentWithItsLength) {
     EXPECT_NE(r.out.find("148.0"), std::string::npos);
 }
 
-}  // namespace
+}  // namespace simulate_command_test
 }  // namespace reckon::gateway

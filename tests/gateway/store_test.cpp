@@ -13,7 +13,7 @@
 #include <vector>
 
 namespace reckon::gateway {
-namespace {
+namespace store_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 namespace fs = std::filesystem;
 
@@ -685,5 +685,5 @@ TEST_F(StoreTest, AFailedMigrationLeavesTheOldSchema) {
     EXPECT_EQ(raw.text("SELECT count(*) FROM nodes"), "1");
 }
 
-}  // namespace
+}  // namespace store_test
 }  // namespace reckon::gateway

@@ -11,7 +11,7 @@
 #include <string>
 
 namespace reckon::gateway {
-namespace {
+namespace text_file_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 void write_gzip(const std::filesystem::path& file, const std::string& text) {
     gzFile out = gzopen(file.c_str(), "wb");
@@ -74,5 +74,5 @@ TEST(TextFile, NamesTheFileAndTheReason) {
     EXPECT_NE(error_of(dir / "broken.gz").find("corrupt gzip data"), std::string::npos);
 }
 
-}  // namespace
+}  // namespace text_file_test
 }  // namespace reckon::gateway

@@ -30,7 +30,7 @@
 #include <vector>
 
 namespace reckon::gateway {
-namespace {
+namespace websocket_session_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 namespace asio = boost::asio;
 namespace beast = boost::beast;
@@ -362,5 +362,5 @@ TEST_F(WebSocketBounds, AClientThatNeverReadsIsClosedAfterTheIdleTimeoutAndCount
     EXPECT_FALSE(reader.failed());
 }
 
-}  // namespace
+}  // namespace websocket_session_test
 }  // namespace reckon::gateway

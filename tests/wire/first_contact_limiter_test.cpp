@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 namespace reckon::wire::v1 {
-namespace {
+namespace first_contact_limiter_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 using testing::test_key;
 
@@ -97,5 +97,5 @@ TEST(FirstContactLimiter, WithoutALimiterTheSearchIsUnlimited) {
     EXPECT_TRUE(verify_frame(status_frame(200000), Direction::uplink, t).accepted);
 }
 
-}  // namespace
+}  // namespace first_contact_limiter_test
 }  // namespace reckon::wire::v1

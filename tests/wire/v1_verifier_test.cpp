@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 namespace reckon::wire::v1 {
-namespace {
+namespace v1_verifier_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 using testing::test_key;
 
@@ -242,5 +242,5 @@ TEST(WireV1Receipt, NewestCounterIsPlacedAtOrBelowWhatTheNodeSent) {
     EXPECT_EQ(receipt_newest_counter(0x00000005, 0x0009), std::nullopt);  // never sent
 }
 
-}  // namespace
+}  // namespace v1_verifier_test
 }  // namespace reckon::wire::v1

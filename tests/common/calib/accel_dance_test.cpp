@@ -18,7 +18,7 @@
 #include <vector>
 
 namespace reckon {
-namespace {
+namespace accel_dance_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 constexpr double kPi = std::numbers::pi;
 
@@ -262,5 +262,5 @@ TEST(AccelDance, IsTheLastAccelerometerMethodAndGoesThroughCalibratePart) {
     EXPECT_NE(report.find("worst_axis_angle_deg"), std::string::npos) << report;
 }
 
-}  // namespace
+}  // namespace accel_dance_test
 }  // namespace reckon

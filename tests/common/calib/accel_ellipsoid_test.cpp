@@ -13,7 +13,7 @@
 #include <vector>
 
 namespace reckon {
-namespace {
+namespace accel_ellipsoid_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 using calib_test::SyntheticImu;
 
@@ -158,5 +158,5 @@ TEST(AccelEllipsoid, RefusesMotionAndAKnockedPose) {
     EXPECT_NE(off.find("it moved or was knocked"), std::string::npos) << off;
 }
 
-}  // namespace
+}  // namespace accel_ellipsoid_test
 }  // namespace reckon

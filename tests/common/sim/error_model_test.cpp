@@ -9,7 +9,7 @@
 #include <numbers>
 
 namespace reckon::sim {
-namespace {
+namespace error_model_test {  // not anonymous: a unity build merges its binary's anonymous namespaces
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -374,5 +374,5 @@ TEST(ErrorModel, DlpfAndRangeTables) {
     EXPECT_EQ(sensitivity_lsb_per_g(AccelRange::g8), 4096.0);
 }
 
-}  // namespace
+}  // namespace error_model_test
 }  // namespace reckon::sim
