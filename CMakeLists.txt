@@ -11,6 +11,17 @@ endif()
 option(RECKON_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(RECKON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RECKON_BUILD_TESTS "Build the test suite" ON)
+# Unity builds compile each target's sources in batches of eight, so that the heavy headers
+# (Eigen, nlohmann-json, GoogleTest, Beast) are parsed and their inline code generated once per
+# batch instead of once per file: a cold build in about half the CPU time. deploy/build.sh and
+# deploy/test.sh turn it on; off, every file is its own translation unit (quicker to rebuild one
+# file while editing). Every source must therefore also compile next to its batch neighbours: no
+# two files of a target may define the same name in an anonymous namespace.
+option(RECKON_UNITY_BUILD "Compile each target's sources in batches (CMAKE_UNITY_BUILD)" OFF)
+if(RECKON_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 option(RECKON_FUZZ_INSTRUMENT "clang only: instrument every library for libFuzzer's coverage (the fuzz build directory)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

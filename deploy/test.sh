@@ -46,15 +46,18 @@ SANITIZED_SUITES=(reckon_wire_tests reckon_hw_tests reckon_gateway_tests reckon_
 # -O2 -g under instrumentation, and reports still name file and line.
 stage "configure (clang, sanitizers)" cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
-  -DCMAKE_CXX_COMPILER=clang++ -DRECKON_SANITIZE=ON -DRECKON_FUZZ_INSTRUMENT=ON -DRECKON_WARNINGS_AS_ERRORS=ON \
+  -DCMAKE_CXX_COMPILER=clang++ -DRECKON_UNITY_BUILD="${RECKON_UNITY_BUILD:-ON}" -DRECKON_SANITIZE=ON -DRECKON_FUZZ_INSTRUMENT=ON -DRECKON_WARNINGS_AS_ERRORS=ON \
   ${RECKON_CMAKE_ARGS:-}
 stage "build (clang, sanitizers)" cmake --build "$san_dir" -j"$jobs" --target reckon_fuzz_targets "${SANITIZED_SUITES[@]}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 stage "fuzz targets (libFuzzer)" ctest --test-dir "$san_dir" -L fuzz --output-on-failure -j"$jobs"
-# Only SANITIZED_SUITES were built here; ctest lists the others as *_NOT_BUILT. One test is left
-# to the gcc run: it starts the gateway with 64 descriptors and uses them all up, and then the
+# Only SANITIZED_SUITES were built here; ctest lists the others as *_NOT_BUILT. Two tests are left
+# to the gcc run. One starts the gateway with 64 descriptors and uses them all up, and then the
 # sanitizer runtime itself cannot get one (it checks memory through a pipe before its vptr check,
-# and reports a valid Boost.System error category as "invalid vptr").
+# and reports a valid Boost.System error category as "invalid vptr"). The other cuts the air for
+# 60 s and checks that every fix arrives once after it: a minute and a half of waiting, the longest
+# test by far, through code paths the other sanitized tests run too (the node's journal, resends,
+# receipts, the gateway's duplicate check).
 stage "suites under ASan + UBSan" ctest --test-dir "$san_dir" -LE 'fuzz|browser|deploy' \
-  -E '_NOT_BUILT$|UsedUpDescriptorsDoNotSpinTheGatewayAndItRecovers' \
+  -E '_NOT_BUILT$|UsedUpDescriptorsDoNotSpinTheGatewayAndItRecovers|StoreAndForwardFillsA60SecondOutageWithEveryFixOnce' \
   --output-on-failure -j"$jobs" --timeout 600

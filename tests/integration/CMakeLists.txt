@@ -2,15 +2,24 @@ include(GoogleTest)
 
 # End-to-end tests: start the real reckon-gateway and reckon-node binaries, talk to them over
 # loopback (the virtual air through emulated radios, REST, WebSocket) and read the gateway's SQLite file directly.
+# The clients and the process runner, compiled once for the tests and the load tool (tests/load).
+add_library(reckon_test_clients STATIC http_client.cpp process.cpp)
+target_include_directories(reckon_test_clients PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(reckon_test_clients PUBLIC Boost::system Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_features(reckon_test_clients PUBLIC cxx_std_20)
+set_target_properties(reckon_test_clients PROPERTIES UNITY_BUILD OFF)  # two files, each heavy alone
+reckon_set_warnings(reckon_test_clients)
+
 add_executable(reckon_integration_tests
   air_relay.cpp
-  http_client.cpp
   http_hardening_test.cpp
-  process.cpp
   start_up_test.cpp
   system_test.cpp
 )
+# Each file here is heavy on its own (Beast) and they share helper names; batching them gains little.
+set_target_properties(reckon_integration_tests PROPERTIES UNITY_BUILD OFF)
 target_link_libraries(reckon_integration_tests PRIVATE
+  reckon_test_clients
   reckon_common  # the wire codec, to send hand-made and corrupt frames
   reckon_hw      # an emulated radio of our own on the virtual air
   GTest::gtest_main
