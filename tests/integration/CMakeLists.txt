@@ -39,5 +39,8 @@ add_dependencies(reckon_integration_tests reckon-gateway reckon-node)
 reckon_set_warnings(reckon_integration_tests)
 gtest_discover_tests(reckon_integration_tests
   DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 240 LABELS integration  # the store-and-forward test cuts the air for 60 s
+  # COST: started before the unit tests, so that the store-and-forward test (it cuts the air for
+  # 60 s, the longest test) waits while the rest run instead of after them; a fresh build has no
+  # timing data for ctest to order by.
+  PROPERTIES TIMEOUT 240 LABELS integration COST 1000
 )
