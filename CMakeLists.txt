@@ -13,10 +13,11 @@ option(RECKON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(RECKON_BUILD_TESTS "Build the test suite" ON)
 # Unity builds compile each target's sources in batches of eight, so that the heavy headers
 # (Eigen, nlohmann-json, GoogleTest, Beast) are parsed and their inline code generated once per
-# batch instead of once per file: a cold build in about half the CPU time. deploy/build.sh and
-# deploy/test.sh turn it on; off, every file is its own translation unit (quicker to rebuild one
-# file while editing). Every source must therefore also compile next to its batch neighbours: no
-# two files of a target may define the same name in an anonymous namespace.
+# batch instead of once per file: a cold gcc build in about 37 % less CPU time (1675 -> 1050 s
+# here, docs/testing.md). deploy/build.sh and deploy/test.sh turn it on; off, every file is its
+# own translation unit (quicker to rebuild one file while editing). Every source must therefore
+# also compile next to its batch neighbours: no two files of a target may define the same name in
+# an anonymous namespace.
 option(RECKON_UNITY_BUILD "Compile each target's sources in batches (CMAKE_UNITY_BUILD)" OFF)
 if(RECKON_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)

@@ -5,7 +5,7 @@ cd "$(dirname "$0")/.."
 build_dir=${RECKON_BUILD_DIR:-build}
 # RECKON_DEBUG_INFO=lines: line tables only (-g1) instead of full debug information, as
 # deploy/test.sh builds. RECKON_UNITY_BUILD=OFF: one translation unit per file (the default here is
-# ON, batches of eight files: about half the CPU time of a cold build, see CMakeLists.txt).
+# ON, batches of eight files: a cold build in about a third less CPU time, see docs/testing.md).
 # RECKON_CMAKE_ARGS: extra configure arguments (words without spaces).
 # Set either way, so that a build directory follows the mode it was last built in.
 debug_flag=-g
