@@ -13,11 +13,14 @@ jobs=$(nproc)
 stage_names=()
 stage_seconds=()
 started=$SECONDS
+clang_pid=
 report() {
   local rc=$?
+  # A clang build still running beside a failed ctest goes with it (its own process group).
+  [ -n "$clang_pid" ] && kill -- "-$clang_pid" 2>/dev/null
   printf '\ndeploy/test.sh: stage times\n'
-  for i in "${!stage_names[@]}"; do printf '  %-34s %5d s\n' "${stage_names[$i]}" "${stage_seconds[$i]}"; done
-  printf '  %-34s %5d s%s\n' "total" $((SECONDS - started)) "$([ $rc -ne 0 ] && echo "  (failed, exit $rc)")"
+  for i in "${!stage_names[@]}"; do printf '  %-46s %5d s\n' "${stage_names[$i]}" "${stage_seconds[$i]}"; done
+  printf '  %-46s %5d s%s\n' "total" $((SECONDS - started)) "$([ $rc -ne 0 ] && echo "  (failed, exit $rc)")"
 }
 trap report EXIT
 stage() {
@@ -36,7 +39,6 @@ stage "install dependencies" bash deploy/install-deps.sh
 stage "build (gcc, warnings are errors)" env RECKON_DEBUG_INFO=lines bash deploy/build.sh
 # The browser test's only npm dependency, at the version and sha512 the lock file pins.
 stage "playwright-core (browser test)" bash deploy/fetch-browser-deps.sh
-stage "ctest (every suite)" ctest --test-dir "$build_dir" --output-on-failure -j"$jobs" --timeout 300
 
 # clang with ASan + UBSan in every library (and libFuzzer's coverage, RECKON_FUZZ_INSTRUMENT): the
 # fuzz targets run a short fixed-seed session each, and the suites below run again with every
@@ -48,7 +50,23 @@ stage "configure (clang, sanitizers)" cmake -S . -B "$san_dir" -G Ninja -DCMAKE_
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ -DRECKON_UNITY_BUILD="${RECKON_UNITY_BUILD:-ON}" -DRECKON_SANITIZE=ON -DRECKON_FUZZ_INSTRUMENT=ON -DRECKON_WARNINGS_AS_ERRORS=ON \
   ${RECKON_CMAKE_ARGS:-}
-stage "build (clang, sanitizers)" cmake --build "$san_dir" -j"$jobs" --target reckon_fuzz_targets "${SANITIZED_SUITES[@]}"
+# The clang build runs beside the gcc ctest at the lowest priority: the tests get the CPU whenever
+# they want it (nice 19 weighs about 1/70 of nice 0), the build what their waits leave (the outage
+# test alone waits 60 s). Its output goes to a log, shown when it is done.
+san_log="$san_dir/build.log"
+clang_t0=$SECONDS
+setsid nice -n 19 cmake --build "$san_dir" -j"$jobs" --target reckon_fuzz_targets "${SANITIZED_SUITES[@]}" >"$san_log" 2>&1 &
+clang_pid=$!
+wait_for_clang() {
+  local rc=0
+  wait "$clang_pid" || rc=$?
+  clang_pid=
+  tail -n 40 "$san_log"
+  echo "the clang build took $((SECONDS - clang_t0)) s from its start (beside ctest); full log: $san_log"
+  return $rc
+}
+stage "ctest (every suite; clang builds beside it)" ctest --test-dir "$build_dir" --output-on-failure -j"$jobs" --timeout 300
+stage "build (clang, sanitizers; rest after ctest)" wait_for_clang
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 stage "fuzz targets (libFuzzer)" ctest --test-dir "$san_dir" -L fuzz --output-on-failure -j"$jobs"
 # Only SANITIZED_SUITES were built here; ctest lists the others as *_NOT_BUILT. Two tests are left
