@@ -244,6 +244,23 @@ IndsimFigures navigate_indsim(int first_seed, int last_seed, bool with_dance = f
     return f;
 }
 
+// The upper bounds one group of indsim runs is pinned to (all eleven courses of both seeds,
+// every leg matched).
+struct IndsimBounds {
+    double displacement_pct, turn_pct, final_pct, worst_displacement_pct, leg_mean_pct, worst_leg_pct;
+};
+
+void expect_within(const IndsimFigures& f, const IndsimBounds& b) {
+    EXPECT_EQ(f.runs, 22);
+    EXPECT_EQ(f.unmatched, 0);
+    EXPECT_LE(f.displacement_pct, b.displacement_pct);
+    EXPECT_LE(f.turn_pct, b.turn_pct);
+    EXPECT_LE(f.final_pct, b.final_pct);
+    EXPECT_LE(f.worst_displacement_pct, b.worst_displacement_pct);
+    EXPECT_LE(f.leg_mean_pct, b.leg_mean_pct);
+    EXPECT_LE(f.worst_leg_pct, b.worst_leg_pct);
+}
+
 TEST(Pipelines, BoardOnTheIndependentSimulatorTuningSeeds) {
     // Seeds 1-2 (tuning: the board defaults were chosen on them and on our seeds 1-2). Before
     // docs/notes-board.md's fixes: 1.19 / 1.71 / 3.43 %, legs 4.5 % mean, 25 % worst (square-28
@@ -251,30 +268,16 @@ TEST(Pipelines, BoardOnTheIndependentSimulatorTuningSeeds) {
     // worst (0.24 / 0.46 / 0.64 % before the starting rest was judged against its own gravity,
     // docs/notes-rest.md). The leg mean is above issue 14's 1 %: each seed's legs share one sign and size (the
     // unit's accelerometer scale, which a magnetometer calibration cannot see).
-    const IndsimFigures f = navigate_indsim(1, 2);
-    EXPECT_EQ(f.runs, 22);
-    EXPECT_EQ(f.unmatched, 0);
-    EXPECT_LE(f.displacement_pct, 0.3);
-    EXPECT_LE(f.turn_pct, 0.55);
-    EXPECT_LE(f.final_pct, 0.75);
-    EXPECT_LE(f.worst_displacement_pct, 0.55);
-    EXPECT_LE(f.leg_mean_pct, 1.55);
-    EXPECT_LE(f.worst_leg_pct, 3.5);
+    expect_within(navigate_indsim(1, 2), {.displacement_pct = 0.3, .turn_pct = 0.55, .final_pct = 0.75,
+                                  .worst_displacement_pct = 0.55, .leg_mean_pct = 1.55, .worst_leg_pct = 3.5});
 }
 
 TEST(Pipelines, BoardOnTheIndependentSimulatorValidationSeeds) {
     // Seeds 3-4 chose nothing. Before: 1.29 / 1.82 / 3.90 %, legs 4.35 % mean, 21 % worst.
     // Measured now: 0.24 / 0.36 / 0.55 %, worst run 0.38 %, legs 0.93 % mean, 2.98 % worst
     // (0.25 / 0.36 / 0.56 %, legs 0.94 % before docs/notes-rest.md).
-    const IndsimFigures f = navigate_indsim(3, 4);
-    EXPECT_EQ(f.runs, 22);
-    EXPECT_EQ(f.unmatched, 0);
-    EXPECT_LE(f.displacement_pct, 0.3);
-    EXPECT_LE(f.turn_pct, 0.45);
-    EXPECT_LE(f.final_pct, 0.65);
-    EXPECT_LE(f.worst_displacement_pct, 0.45);
-    EXPECT_LE(f.leg_mean_pct, 1.05);
-    EXPECT_LE(f.worst_leg_pct, 3.3);
+    expect_within(navigate_indsim(3, 4), {.displacement_pct = 0.3, .turn_pct = 0.45, .final_pct = 0.65,
+                                  .worst_displacement_pct = 0.45, .leg_mean_pct = 1.05, .worst_leg_pct = 3.3});
 }
 
 TEST(Pipelines, BoardOnTheIndependentSimulatorWithTheDancesAccelerometerFitTuningSeeds) {
@@ -282,29 +285,15 @@ TEST(Pipelines, BoardOnTheIndependentSimulatorWithTheDancesAccelerometerFitTunin
     // the unit's scale comes out (fitted x scale +1.10 % and -1.86 % for seeds 1 and 2, their
     // legs' +1.1 % and -1.7 % above). Seeds 1-2 chose the dance's quasi-static limits. Measured:
     // 0.15 / 0.23 / 0.38 %, legs 0.46 % mean (signed +0.07 %), 1.60 % worst.
-    const IndsimFigures f = navigate_indsim(1, 2, true);
-    EXPECT_EQ(f.runs, 22);
-    EXPECT_EQ(f.unmatched, 0);
-    EXPECT_LE(f.displacement_pct, 0.2);
-    EXPECT_LE(f.turn_pct, 0.3);
-    EXPECT_LE(f.final_pct, 0.45);
-    EXPECT_LE(f.worst_displacement_pct, 0.35);
-    EXPECT_LE(f.leg_mean_pct, 0.55);
-    EXPECT_LE(f.worst_leg_pct, 1.9);
+    expect_within(navigate_indsim(1, 2, true), {.displacement_pct = 0.2, .turn_pct = 0.3, .final_pct = 0.45,
+                                  .worst_displacement_pct = 0.35, .leg_mean_pct = 0.55, .worst_leg_pct = 1.9});
 }
 
 TEST(Pipelines, BoardOnTheIndependentSimulatorWithTheDancesAccelerometerFitValidationSeeds) {
     // Seeds 3-4 chose nothing. Measured: 0.16 / 0.23 / 0.38 %, legs 0.38 % mean (signed +0.02 %),
     // 3.80 % worst (magnetometer only: 0.94 % mean, 2.98 % worst).
-    const IndsimFigures f = navigate_indsim(3, 4, true);
-    EXPECT_EQ(f.runs, 22);
-    EXPECT_EQ(f.unmatched, 0);
-    EXPECT_LE(f.displacement_pct, 0.2);
-    EXPECT_LE(f.turn_pct, 0.3);
-    EXPECT_LE(f.final_pct, 0.45);
-    EXPECT_LE(f.worst_displacement_pct, 0.35);
-    EXPECT_LE(f.leg_mean_pct, 0.45);
-    EXPECT_LE(f.worst_leg_pct, 4.0);
+    expect_within(navigate_indsim(3, 4, true), {.displacement_pct = 0.2, .turn_pct = 0.3, .final_pct = 0.45,
+                                  .worst_displacement_pct = 0.35, .leg_mean_pct = 0.45, .worst_leg_pct = 4.0});
 }
 
 TEST(Pipelines, BoardKeepsTheLongLegOfLine28) {
