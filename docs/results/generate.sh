@@ -3,6 +3,10 @@
 #
 #   docs/results/generate.sh [GATEWAY]     (default build/gateway/reckon-gateway)
 #
+# The page names the commit it was generated from: HEAD (marked if the sources the gateway is built
+# from have uncommitted changes), or RESULTS_COMMIT=<hash> when the binary was built from another
+# commit than the one checked out (e.g. the regeneration is being committed on top of it).
+#
 # Run from anywhere inside the repository; every path is relative to its top. The CSV output of
 # each analyze run goes to build/results-csv/ (not committed); docs/results/tables.py turns it into
 # the tables between the `<!-- generated:NAME -->` markers of docs/results.md and leaves the prose
@@ -58,7 +62,11 @@ for f in seed3-line-28-strapdown-tilt seed3-square-28-strapdown-tilt seed3-squar
   cp "$TMP/indsim/$f.svg" "$PLOTS/indsim-$f.svg"
 done
 
-commit=$(git rev-parse --short HEAD)
-git diff --quiet HEAD -- common gateway node CMakeLists.txt || commit="$commit + uncommitted changes"
+if [ -n "${RESULTS_COMMIT:-}" ]; then
+  commit=$(git rev-parse --short "$RESULTS_COMMIT")
+else
+  commit=$(git rev-parse --short HEAD)
+  git diff --quiet HEAD -- common gateway CMakeLists.txt || commit="$commit + uncommitted changes"
+fi
 python3 docs/results/tables.py "$CSV" docs/results.md "$commit"
 echo "generate.sh: docs/results.md and $PLOTS/*.svg regenerated from $G ($commit)"
