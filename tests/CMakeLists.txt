@@ -16,6 +16,7 @@ add_executable(reckon_common_tests
   common/experiment_study_test.cpp
   common/gait_zero_velocity_detector_test.cpp
   common/gyro_bias_from_rests_test.cpp
+  common/rest_batch_mean_variance_test.cpp
   common/host_port_test.cpp
   common/imu_csv_test.cpp
   common/json_fields_test.cpp

@@ -2,6 +2,7 @@
 
 #include "common/nav/gait_zero_velocity_detector.hpp"
 #include "common/nav/gravity.hpp"
+#include "common/nav/rest_batch_mean_variance.hpp"
 #include "common/nav/zero_velocity_detector.hpp"
 
 #include <algorithm>
@@ -58,6 +59,8 @@ std::optional<RestGyroBias> edge_rest_gyro_bias(const std::vector<ImuSample>& sa
     // In time order, so that the blocks are consecutive readings either way.
     if (from_end) std::reverse(rest.begin(), rest.end());
     RestBlockMeans blocks;
+    std::vector<Eigen::Vector3d> readings;
+    readings.reserve(rest.size());
     Eigen::Vector3d m{0, 0, 0};
     Eigen::Vector3d m2{0, 0, 0};
     std::size_t n = 0;
@@ -68,6 +71,7 @@ std::optional<RestGyroBias> edge_rest_gyro_bias(const std::vector<ImuSample>& sa
         m += delta / static_cast<double>(n);
         m2 += delta.cwiseProduct(g - m);
         blocks.add(g);
+        readings.push_back(g);
     }
     if (!m.allFinite() || m.norm() > p.max_initial_gyro_bias_rads) return std::nullopt;
     const Eigen::Vector3d variance = m2 / static_cast<double>(n - 1);
@@ -76,8 +80,14 @@ std::optional<RestGyroBias> edge_rest_gyro_bias(const std::vector<ImuSample>& sa
     r.end_t_s = samples[rest.back()].t_s;
     r.samples = n;
     r.mean_rads = m;
-    r.mean_variance_rads2 = rest_mean_variance_rads2(variance, n, blocks.variance(), blocks.blocks());
-    r.white = (r.mean_variance_rads2 - variance / static_cast<double>(n)).cwiseAbs().maxCoeff() == 0.0;
+    // How well the mean knows the bias, from the rest's own batch means: a real IMU's still
+    // readings are correlated (its filter, a standing foot's sway), which the white-noise test
+    // below cannot allow for; it refutes real rests and would weigh a 13 s rest like a 0.3 s one.
+    r.mean_variance_rads2 = rest_batch_mean_variance_rads2(readings);
+    // The white-noise test still says whether the rest read nothing but bias and white noise,
+    // which is what lets two rests' disagreement stand for drift.
+    const Eigen::Vector3d white_test = rest_mean_variance_rads2(variance, n, blocks.variance(), blocks.blocks());
+    r.white = (white_test - variance / static_cast<double>(n)).cwiseAbs().maxCoeff() == 0.0;
     if (!r.mean_variance_rads2.allFinite()) return std::nullopt;
     return r;
 }

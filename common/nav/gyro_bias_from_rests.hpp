@@ -19,11 +19,12 @@ struct RestGyroBias {
     double end_t_s = 0.0;
     std::size_t samples = 0;
     Eigen::Vector3d mean_rads{0, 0, 0};
-    /// Variance of the mean as an estimate of the bias, per axis (rest_mean_variance_rads2():
-    /// the white-noise figure for a rest that passes the block-mean test, its wander added for
-    /// one that fails it) [rad^2/s^2].
+    /// Variance of the mean as an estimate of the bias, per axis, from the rest's batch means
+    /// (rest_batch_mean_variance_rads2(): s_B^2 / B for a stationary rest, up to its wander s_B^2
+    /// for one whose batch means trend) [rad^2/s^2].
     Eigen::Vector3d mean_variance_rads2{0, 0, 0};
-    /// Whether the block means scattered as white noise does (the still test passed).
+    /// Whether the block means scattered as white noise does (rest_mean_variance_rads2()'s test
+    /// passed): only then does a disagreement with another such rest stand for drift.
     bool white = true;
 };
 
@@ -44,7 +45,7 @@ std::optional<RestGyroBias> edge_rest_gyro_bias(const std::vector<ImuSample>& sa
 /// |t - rest| the time to the rest's nearest end (a random walk's increments on either side of t
 /// are independent). So between two rests that know the bias well relative to its walk, it is
 /// interpolated in time (the Brownian bridge: a straight line); a rest that knows it poorly
-/// (short, or refuted by the block-mean test) counts by how little it knows; inside a rest its
+/// (short, or whose batch means trend) counts by how little it knows; inside a rest its
 /// own mean dominates. q is the sensor's bias instability (`random_walk_rads_per_s_sqrt_s`
 /// squared), unless two rests that both pass the still test disagree by more than their own
 /// variances allow: a clean rest reads bias and white noise only, so what is left of their

@@ -7,6 +7,7 @@ list(APPEND RECKON_MODULE_SOURCES
   nav/mag_disturbance_check.cpp
   nav/navigator.cpp
   nav/pipelines.cpp
+  nav/rest_batch_mean_variance.cpp
   nav/thesis_navigator.cpp
   nav/zero_velocity_detector.cpp
 )

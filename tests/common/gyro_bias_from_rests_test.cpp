@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -21,6 +22,13 @@ struct Walk {
     double creep_s = 0.0;       ///< then the foot creeping into its first step for this long
     double strides = 10;        ///< one stride a second: 0.6 s swing, 0.4 s stance
     double end_rest_s = 3.0;    ///< and a final rest
+    /// Lag-1 autocorrelation of the gyro noise (AR(1) at the sample rate, same variance): a real
+    /// IMU's internal low-pass filter (x-io's NGIMU at 400 Hz reads 0.9); 0: white.
+    double gyro_noise_correlation = 0.0;
+    /// The first `settle_s` of the final rest the foot still settles: a rate about x and y that
+    /// falls from this value to 0 (x-io's final rest: 0.3 deg/s on average) [rad/s].
+    double settle_rads = 0.0;
+    double settle_s = 0.0;
 };
 
 // A foot-mounted IMU at 200 Hz with MPU-9250-class noise: an optional true rest, an optional creep
@@ -33,9 +41,15 @@ std::vector<ImuSample> make_walk(const Walk& w, const std::function<Eigen::Vecto
     const double walk_start = w.start_rest_s + w.creep_s;
     const double walk_end = walk_start + w.strides;
     const double end = walk_end + w.end_rest_s;
+    const double rho = w.gyro_noise_correlation;
+    Eigen::Vector3d correlated{0, 0, 0};
     for (int i = 0; i * (1.0 / kRate_hz) < end; ++i) {
         const double t = i / kRate_hz;
         Eigen::Vector3d gyro{0, 0, 0};
+        if (t >= walk_end && t < walk_end + w.settle_s) {
+            const double u = (t - walk_end) / w.settle_s;
+            gyro = Eigen::Vector3d(w.settle_rads * (1.0 - u), w.settle_rads * (1.0 - u), 0.0);
+        }
         Eigen::Vector3d acc{0, 0, 9.81};
         if (t >= w.start_rest_s && t < walk_start) {
             const double u = (t - w.start_rest_s) / w.creep_s;
@@ -50,7 +64,9 @@ std::vector<ImuSample> make_walk(const Walk& w, const std::function<Eigen::Vecto
         }
         ImuSample s;
         s.t_s = t;
-        s.gyro_rads = gyro + bias(t) + Eigen::Vector3d(gyro_noise(rng), gyro_noise(rng), gyro_noise(rng));
+        const Eigen::Vector3d white(gyro_noise(rng), gyro_noise(rng), gyro_noise(rng));
+        correlated = rho * correlated + std::sqrt(1.0 - rho * rho) * white;  // = white for rho 0
+        s.gyro_rads = gyro + bias(t) + correlated;
         s.acc_mps2 = acc + Eigen::Vector3d(acc_noise(rng), acc_noise(rng), acc_noise(rng));
         out.push_back(s);
     }
@@ -78,6 +94,35 @@ TEST(GyroBiasFromRests, CreepingStartTakesTheBiasFromTheFinalRest) {
     EXPECT_TRUE(bias->rests()[1].white);
     for (const double t : {0.0, 5.0, samples.back().t_s}) {
         EXPECT_LT((bias->at(t) - b).cwiseAbs().maxCoeff(), 0.0005) << t;
+    }
+}
+
+TEST(GyroBiasFromRests, LongRestOfCorrelatedNoiseOutweighsAShortSettlingOne) {
+    // The x-io loop's case: a 10 s starting rest whose readings are correlated (an IMU's own
+    // filter, lag-1 autocorrelation 0.9) and a 0.5 s final rest in which the foot still settles
+    // (0.3 deg/s on x and y on average; with the last stance before it, 0.85 s of "rest"). Both
+    // fail the white-noise test; weighed by their wander alone (the rule before) the long rest
+    // seemed to know the bias to 0.0017 rad/s, barely better than the short one, and the bias
+    // came out 0.0005 rad/s off. The long rest knows it to about 0.0002 rad/s (its batch means'
+    // scatter / 10): it must win, at the end of the walk as at its start.
+    const Eigen::Vector3d b(0.003, -0.002, 0.001);
+    Walk w;
+    w.start_rest_s = 10.0;
+    w.strides = 20;
+    w.end_rest_s = 0.5;
+    w.gyro_noise_correlation = 0.9;
+    w.settle_rads = 0.0105;
+    w.settle_s = 0.5;
+    const std::vector<ImuSample> samples = make_walk(w, [&](double) { return b; });
+    const auto bias = gyro_bias_from_rests(samples, foot_params());
+    ASSERT_TRUE(bias);
+    ASSERT_EQ(bias->rests().size(), 2u);
+    EXPECT_FALSE(bias->rests()[0].white);  // correlated readings fail the white-noise test
+    // The long rest knows the bias far better than the short one does about the settling axes.
+    const Eigen::Vector3d& settling = bias->rests()[1].mean_variance_rads2;
+    EXPECT_LT(bias->rests()[0].mean_variance_rads2.maxCoeff(), 0.05 * std::min(settling.x(), settling.y()));
+    for (const double t : {0.0, 20.0, samples.back().t_s}) {
+        EXPECT_LT((bias->at(t) - b).cwiseAbs().maxCoeff(), 0.0003) << t;  // measured 0.00015 (before: 0.00049)
     }
 }
 

@@ -91,7 +91,9 @@ TrackError navigate_pyshoe(const std::string& file, GyroBiasSource source = Gyro
 TEST(RealWalks, PyShoeWalkATuning) {
     const TrackError e = navigate_pyshoe("pyshoe_walk_a.csv.gz");
     ASSERT_GT(e.points, 1000u);
-    EXPECT_LE(e.armse_m, 0.033);  // measured 0.0270 m (starting rest only: 0.0279 m)
+    // Measured 0.0263 m (0.0270 m before the rests were weighed by their batch means; starting
+    // rest only: 0.0279 m).
+    EXPECT_LE(e.armse_m, 0.032);
     EXPECT_GT(e.armse_m, 0.0);
 }
 
@@ -108,16 +110,20 @@ TEST(RealWalks, PyShoeFastRunBValidationNoLongerDiverges) {
     // by 1-2 m/s^2 and rolls at 0.2-0.5 rad/s) and the track diverged: ARMSE 4.6 m.
     const TrackError e = navigate_pyshoe("pyshoe_run_b.csv.gz");
     ASSERT_GT(e.points, 1000u);
-    // Measured 0.0470 m (starting rest only: 0.0380 m; PyShoe's LSTM detector: 0.049 m): its
-    // trailing rest is 0.18 s of a foot still settling, refuted by the still test, and counts
-    // by its wander (a third against the starting rest's).
-    EXPECT_LE(e.armse_m, 0.057);
+    // Measured 0.0665 m (starting rest only: 0.0380 m; PyShoe's LSTM detector: 0.049 m): its
+    // trailing rest is 0.17 s (36 readings) of a foot still settling, and its leading one 0.76 s
+    // of a foot that is not quite still either. Weighed by their batch means (three batches for
+    // the trailing one, too few to see its trend) the short one counts for more than it did
+    // when both were weighed by their wander (0.0470 m; docs/notes-foot14.md).
+    EXPECT_LE(e.armse_m, 0.08);
 }
 
 TEST(RealWalks, PyShoeShuffleAValidation) {
     const TrackError e = navigate_pyshoe("pyshoe_shuffle_a.csv.gz");
     ASSERT_GT(e.points, 1000u);
-    EXPECT_LE(e.armse_m, 0.027);  // measured 0.0220 m (starting rest only 0.0378 m; fixed threshold 0.31 m; LSTM 0.040 m)
+    // Measured 0.0230 m (0.0220 m with the rests weighed by their wander; starting rest only
+    // 0.0378 m; fixed threshold 0.31 m; LSTM 0.040 m).
+    EXPECT_LE(e.armse_m, 0.027);
 }
 
 TEST(RealWalks, PyShoeWalkBValidation) {
@@ -176,12 +182,14 @@ TEST(RealWalks, XioShortWalkLoopValidation) {
     for (std::size_t i = 1; i < track.size(); ++i) distance_m += (track[i].pos_m - track[i - 1].pos_m).norm();
     EXPECT_GT(distance_m, 20.0);  // about 25 m walked: the walk was tracked at all
     EXPECT_LT(distance_m, 30.0);
-    // The loop ends where it started. Measured 0.142 m of 24.3 m (0.585 %: 0.107 m, 0.443 %
-    // horizontally), above the 0.5 %; with the starting rest alone 0.137 m (0.563 %,
-    // 0.416 % horizontally): its 0.34 s final rest is refuted by the still test and counts by
-    // its wander, a seventh against the 13.5 s starting rest (the fixed threshold: 0.38 %).
-    EXPECT_LE(track.back().pos_m.norm(), 0.007 * distance_m);
-    EXPECT_LE(track.back().pos_m.head<2>().norm(), 0.0053 * distance_m);
+    // The loop ends where it started. Measured 0.132 m of 24.3 m (0.544 %: 0.097 m, 0.398 %
+    // horizontally), above the 0.5 %. Its 13.5 s starting rest now knows the bias to its
+    // batch means (0.014-0.033 deg/s) and its 0.34 s final rest, a foot still settling at 1 deg/s
+    // per second, counts 0.3-6 % against it; weighed by their wander both counted about alike
+    // (0.585 %, 0.443 % horizontally). With the starting rest alone 0.563 % (0.416 %); the
+    // fixed threshold 0.38 % (docs/notes-foot14.md).
+    EXPECT_LE(track.back().pos_m.norm(), 0.0065 * distance_m);
+    EXPECT_LE(track.back().pos_m.head<2>().norm(), 0.0048 * distance_m);
 }
 
 }  // namespace
