@@ -34,6 +34,7 @@ add_library(reckon_gateway_lib STATIC
   commands/fuse_command.cpp
   commands/keygen_command.cpp
   commands/navigate_command.cpp
+  commands/seed_group.cpp
   commands/serve_command.cpp
   commands/simulate_command.cpp
   gateway_app.cpp

@@ -1,5 +1,8 @@
 #include "gateway/commands/analyze_command.hpp"
 #include "gateway/commands/flag_text.hpp"
+#include "gateway/commands/parallel_for.hpp"
+#include "gateway/commands/progress_bar.hpp"
+#include "gateway/commands/seed_group.hpp"
 
 #include "common/calib/calibration_error.hpp"
 #include "common/calib/calibration_json.hpp"
@@ -60,21 +63,33 @@ std::vector<std::string> parse_algorithms(const std::string& text, bool use_mag,
         }
         return names;
     }
-    std::set<std::string> seen;
-    std::size_t pos = 0;
-    while (pos <= text.size()) {
-        const std::size_t comma = std::min(text.find(',', pos), text.size());
-        const std::string name = text.substr(pos, comma - pos);
-        pos = comma + 1;
+    return parse_name_list(text, "--algorithms", [&](const std::string& name) {
         const EstimatorInfo* info = find_estimator(name);
         if (!info) {
             throw UsageError("--algorithms: unknown algorithm '" + name + "' (known: " + joined(registry_names()) + "; or all)");
         }
-        if (!seen.insert(name).second) throw UsageError("--algorithms: '" + name + "' is listed twice");
         if (!use_mag && !info->has_imu_variant()) throw UsageError(name + " needs the magnetometer: it has no --no-mag variant");
-        names.push_back(name);
-    }
-    return names;
+    });
+}
+
+/// --experiments: a comma-separated subset of the study's experiments (`dataset` false: names
+/// sim::make_experiment knows as ground paths) or of a dataset's runs (`dataset` true: the NAME
+/// of seedS-NAME.csv, checked against the folder later), each once; empty: none named.
+std::vector<std::string> parse_experiments(const std::string& text, bool dataset) {
+    if (text.empty()) return {};
+    return parse_name_list(text, "--experiments", [&](const std::string& name) {
+        if (dataset) {
+            if (name.empty() || name.find('/') != std::string::npos || name == kFigure8) {
+                throw UsageError("--experiments: '" + name + "' is not the name of a run (seedS-NAME.csv)");
+            }
+            return;
+        }
+        const auto e = sim::make_experiment(name);
+        if (!e || e->kind != sim::ExperimentKind::ground_path) {
+            throw UsageError("--experiments: unknown experiment '" + name + "' (known: " + joined(sim::experiment_names()) +
+                             "; line-L, triangle-L, square-L take any side L in m)");
+        }
+    });
 }
 
 /// A name made safe for a file name: anything but letters, digits, '.', '-' and '_' becomes '_'.
@@ -107,65 +122,6 @@ void write_plot(const std::filesystem::path& dir, const std::string& label, cons
     const std::string svg = render_track_svg(plot);
     const std::filesystem::path path = dir / (file_part(label) + "-" + file_part(nav) + "-" + file_part(algorithm) + ".svg");
     write_file_atomically(path, svg, "--plots");
-}
-
-/// A progress bar on stderr, drawn only when stderr is a terminal (a pipe or a log file gets
-/// nothing). Thread-safe.
-class Progress {
-public:
-    Progress(std::size_t total, const char* what) : total_(total), what_(what), enabled_(isatty(STDERR_FILENO) == 1) {}
-    void step(const std::string& item) {
-        if (!enabled_) return;
-        std::lock_guard lock(mutex_);
-        ++done_;
-        constexpr int kWidth = 30;
-        const int filled = total_ ? static_cast<int>(kWidth * done_ / total_) : kWidth;
-        std::string bar(static_cast<std::size_t>(filled), '#');
-        bar.resize(kWidth, '.');
-        std::fprintf(stderr, "\r\033[K%s [%s] %zu/%zu %s", what_, bar.c_str(), done_, total_, item.c_str());
-        std::fflush(stderr);
-    }
-    void finish() {
-        if (!enabled_) return;
-        std::fprintf(stderr, "\r\033[K");
-        std::fflush(stderr);
-    }
-
-private:
-    std::size_t total_, done_ = 0;
-    const char* what_;
-    bool enabled_;
-    std::mutex mutex_;
-};
-
-/// Runs `task(i)` for i in [0, n) on `jobs` threads; rethrows the first exception once all
-/// have stopped (the others skip their remaining work).
-template <typename Task>
-void parallel_for(std::size_t n, unsigned jobs, Task task) {
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> failed{false};
-    std::exception_ptr error;
-    std::mutex error_mutex;
-    auto worker = [&] {
-        for (std::size_t i = next++; i < n && !failed; i = next++) {
-            try {
-                task(i);
-            } catch (...) {
-                std::lock_guard lock(error_mutex);
-                if (!error) error = std::current_exception();
-                failed = true;
-            }
-        }
-    };
-    const unsigned threads = std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(n)));
-    if (threads == 1) {
-        worker();
-    } else {
-        std::vector<std::thread> pool;
-        for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-        for (auto& t : pool) t.join();
-    }
-    if (error) std::rethrow_exception(error);
 }
 
 const char* vehicle_text(Vehicle v) { return vehicle_name(v).data(); }
@@ -418,24 +374,8 @@ int AnalyzeCommand::run_study() {
         if (std::find(gyro_methods.begin(), gyro_methods.end(), gyro_calibration_) == gyro_methods.end()) {
             throw UsageError("--gyro-calibration '" + gyro_calibration_ + "': expected " + joined(gyro_methods));
         }
-        if (!experiments_.empty()) {
-            std::set<std::string> seen;
-            std::size_t pos = 0;
-            while (pos <= experiments_.size()) {
-                const std::size_t comma = std::min(experiments_.find(',', pos), experiments_.size());
-                const std::string name = experiments_.substr(pos, comma - pos);
-                pos = comma + 1;
-                const auto e = sim::make_experiment(name);
-                if (!e || e->kind != sim::ExperimentKind::ground_path) {
-                    throw UsageError("--experiments: unknown experiment '" + name + "' (known: " + joined(sim::experiment_names()) +
-                                     "; line-L, triangle-L, square-L take any side L in m)");
-                }
-                if (!seen.insert(name).second) throw UsageError("--experiments: '" + name + "' is listed twice");
-                experiments.push_back(name);
-            }
-        } else {
-            experiments = sim::experiment_names();
-        }
+        experiments = parse_experiments(experiments_, false);
+        if (experiments.empty()) experiments = sim::experiment_names();
         base.seed = *seed;
         base.rate_hz = *rate;
         base.vehicle = c.vehicle;
@@ -581,52 +521,6 @@ int AnalyzeCommand::run_study() {
 
 namespace {
 
-/// One group of seeds whose runs are averaged together (tuning, validation).
-struct SeedGroup {
-    std::string label;
-    std::vector<std::uint64_t> seeds;
-};
-
-std::string seed_list(const std::vector<std::uint64_t>& seeds) {
-    std::string s;
-    for (const auto seed : seeds) s += (s.empty() ? "" : ",") + std::to_string(seed);
-    return s;
-}
-
-/// A group's default label, "1+2": no comma, so that it is one CSV cell.
-std::string seed_label(const std::vector<std::uint64_t>& seeds) {
-    std::string s;
-    for (const auto seed : seeds) s += (s.empty() ? "" : "+") + std::to_string(seed);
-    return s;
-}
-
-/// `[LABEL=]S,S,...`: a group of whole-number seeds, each once.
-SeedGroup parse_seed_group(const std::string& text) {
-    SeedGroup g;
-    std::string list = text;
-    if (const auto eq = text.find('='); eq != std::string::npos) {
-        g.label = text.substr(0, eq);
-        list = text.substr(eq + 1);
-        if (g.label.empty() || g.label.find_first_of(",\"\r\n") != std::string::npos) {
-            throw UsageError("--seeds '" + text + "': a label before '=' must be a non-empty name without commas or quotes");
-        }
-    }
-    std::size_t pos = 0;
-    while (pos <= list.size()) {
-        const std::size_t comma = std::min(list.find(',', pos), list.size());
-        const std::string item = list.substr(pos, comma - pos);
-        pos = comma + 1;
-        const auto seed = parse_number<std::uint64_t>(item);
-        if (!seed) throw UsageError("--seeds '" + text + "': '" + item + "' is not a whole-number seed (expected [LABEL=]S,S,...)");
-        if (std::find(g.seeds.begin(), g.seeds.end(), *seed) != g.seeds.end()) {
-            throw UsageError("--seeds '" + text + "': seed " + item + " is listed twice");
-        }
-        g.seeds.push_back(*seed);
-    }
-    if (g.label.empty()) g.label = "seeds " + seed_label(g.seeds);
-    return g;
-}
-
 /// One run's rows: [nav][algorithm], unranked.
 struct DatasetOutcome {
     const DatasetRun* run = nullptr;
@@ -683,20 +577,7 @@ int AnalyzeCommand::run_dataset() {
         const std::string algorithms = sub_->count("--algorithms") ? algorithms_ : std::string(default_estimator_for(*v, !no_mag_));
         c = common_choices(format_, vehicle_, algorithms, !no_mag_, jobs_);
         for (const std::string& g : seed_groups_) groups.push_back(parse_seed_group(g));
-        if (!experiments_.empty()) {
-            std::set<std::string> seen;
-            std::size_t pos = 0;
-            while (pos <= experiments_.size()) {
-                const std::size_t comma = std::min(experiments_.find(',', pos), experiments_.size());
-                const std::string name = experiments_.substr(pos, comma - pos);
-                pos = comma + 1;
-                if (name.empty() || name.find('/') != std::string::npos || name == kFigure8) {
-                    throw UsageError("--experiments: '" + name + "' is not the name of a run (seedS-NAME.csv)");
-                }
-                if (!seen.insert(name).second) throw UsageError("--experiments: '" + name + "' is listed twice");
-                experiments.push_back(name);
-            }
-        }
+        experiments = parse_experiments(experiments_, true);
     } catch (const UsageError& e) {
         std::cerr << "reckon-gateway analyze: " << e.what() << "\n";
         return 2;
