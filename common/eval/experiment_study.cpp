@@ -113,10 +113,14 @@ StudyRun simulate_study_run(const std::string& experiment, const Calibration& ca
 }
 
 ExperimentResult navigate_study_run(const StudyRun& run, const std::string& algorithm, const StudyOptions& options) {
-    auto pipeline = make_pipeline(options.nav, build_estimator(algorithm, options.use_mag), options.vehicle,
-                                  run.rate_hz, Eigen::Quaterniond::Identity(), run.gyro_bias_prior_sigma_rads);
-    if (!pipeline) throw std::invalid_argument("unknown navigation pipeline '" + options.nav + "' (known: strapdown, thesis)");
-    const std::vector<NavState> states = navigate_recording(*pipeline, run.samples);
+    if (options.nav != "strapdown" && options.nav != "thesis") {
+        throw std::invalid_argument("unknown navigation pipeline '" + options.nav + "' (known: strapdown, thesis)");
+    }
+    // navigate's own path: with `start` exactly make_pipeline() and navigate_recording().
+    const std::vector<NavState> states =
+        navigate_offline(options.nav, build_estimator(algorithm, options.use_mag), options.vehicle, run.samples,
+                         options.bias_from.value_or(default_gyro_bias_source(options.vehicle)),
+                         Eigen::Quaterniond::Identity(), run.gyro_bias_prior_sigma_rads, run.rate_hz);
 
     ExperimentResult r;
     r.experiment = run.experiment;

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,9 @@ struct StudyOptions {
     /// "floor", "scooter"); the calibration motions are done away from the course, in the
     /// earth's field alone.
     std::string mag_env = "none";
+    /// Where the gyro bias comes from (`analyze --bias-from`, as `navigate`'s); none given: the
+    /// vehicle's default, default_gyro_bias_source() (rests for the foot, else start).
+    std::optional<GyroBiasSource> bias_from;
 };
 
 /// One estimator on one experiment, scored as the thesis's tables 8-21 are.
@@ -94,8 +98,9 @@ struct StudyRun {
 StudyRun simulate_study_run(const std::string& experiment, const Calibration& calibration,
                             const StudyOptions& options);
 
-/// Navigates a prepared run with `algorithm` through `options.nav` / `options.vehicle` and scores
-/// it with track_error (default_rdp_epsilon_m) and leg_error. Throws std::invalid_argument for an unknown
+/// Navigates a prepared run with `algorithm` through `options.nav` / `options.vehicle`, the gyro
+/// bias from `options.bias_from` (navigate_offline(), as `navigate` does), and scores it with
+/// track_error (default_rdp_epsilon_m) and leg_error. Throws std::invalid_argument for an unknown
 /// algorithm, variant (a static estimator without magnetometer, say) or pipeline.
 ExperimentResult navigate_study_run(const StudyRun& run, const std::string& algorithm, const StudyOptions& options);
 

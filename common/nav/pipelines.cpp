@@ -102,8 +102,9 @@ GyroBiasSource default_gyro_bias_source(Vehicle v) noexcept {
 
 std::vector<NavState> navigate_offline(std::string_view nav, std::unique_ptr<Estimator> estimator, Vehicle v,
                                        std::vector<ImuSample> samples, GyroBiasSource source,
-                                       const Eigen::Quaterniond& mounting, double gyro_bias_prior_sigma_rads) {
-    const double rate_hz = estimate_rate_hz(samples);
+                                       const Eigen::Quaterniond& mounting, double gyro_bias_prior_sigma_rads,
+                                       std::optional<double> sample_rate_hz) {
+    const double rate_hz = sample_rate_hz ? *sample_rate_hz : estimate_rate_hz(samples);
     if (source == GyroBiasSource::rests && nav == "strapdown") {
         NavigatorParams p = strapdown_params(v, rate_hz);
         p.mounting = mounting;

@@ -61,11 +61,13 @@ GyroBiasSource default_gyro_bias_source(Vehicle v) noexcept;
 /// strapdown pipeline and a valid rest, each sample has the bias at its time taken off and the
 /// Navigator learns none from its starting rest (stops still refine it where the profile
 /// does); otherwise (no valid rest, the thesis pipeline, `start`) exactly make_pipeline() and
-/// navigate_recording(). The other arguments as make_pipeline's.
+/// navigate_recording(). The other arguments as make_pipeline's; `sample_rate_hz` the rate the
+/// pipeline is built for when the caller knows it (a simulated run), else estimate_rate_hz().
 std::vector<NavState> navigate_offline(std::string_view nav, std::unique_ptr<Estimator> estimator, Vehicle v,
                                        std::vector<ImuSample> samples, GyroBiasSource source,
                                        const Eigen::Quaterniond& mounting = Eigen::Quaterniond::Identity(),
-                                       double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity());
+                                       double gyro_bias_prior_sigma_rads = std::numeric_limits<double>::infinity(),
+                                       std::optional<double> sample_rate_hz = std::nullopt);
 
 /// Median rate of a recording from its time stamps [Hz] (robust to jitter and repeated times).
 double estimate_rate_hz(const std::vector<ImuSample>& samples);

@@ -161,6 +161,9 @@ AnalyzeCommand::AnalyzeCommand(CLI::App& app)
                      "--seeds validation=3,4); means are given per group (default: every seed found, one group)");
     sub_->add_option("--mag-env", mag_env_,
                      "with --all-experiments: magnetic surroundings of the runs, none (default), floor or scooter (see simulate)");
+    sub_->add_option("--bias-from", bias_from_,
+                     "gyro bias from each recording's starting rest only (start, as the live node) or from its "
+                     "leading and trailing rests, interpolated (rests), as navigate; default: rests for foot, else start");
     sub_->add_option("--jobs", jobs_, "threads (default: one per core)");
 }
 
@@ -175,11 +178,17 @@ struct CommonChoices {
     Vehicle vehicle = Vehicle::board;
     std::vector<std::string> algorithms, skipped;
     unsigned jobs = 1;
+    /// --bias-from; none given: the vehicle's default (StudyOptions::bias_from).
+    std::optional<GyroBiasSource> bias_from;
 };
 
 CommonChoices common_choices(const std::string& format, const std::string& vehicle, const std::string& algorithms,
-                             bool use_mag, const std::string& jobs) {
+                             bool use_mag, const std::string& jobs, const std::string& bias_from) {
     CommonChoices c;
+    if (!bias_from.empty()) {
+        c.bias_from = parse_gyro_bias_source(bias_from);
+        if (!c.bias_from) throw UsageError("--bias-from '" + bias_from + "': expected start or rests");
+    }
     if (format != "md" && format != "csv" && format != "json") throw UsageError("--format '" + format + "': expected md, csv or json");
     const auto v = parse_vehicle(vehicle);
     if (!v) throw UsageError("--vehicle '" + vehicle + "': expected board, foot or free");
@@ -232,7 +241,7 @@ int AnalyzeCommand::run_recording() {
         if (sub_->count("--seeds")) throw UsageError("--seeds only applies to --dataset");
         if (nav_.empty()) nav_ = "strapdown";
         if (nav_ != "strapdown" && nav_ != "thesis") throw UsageError("--nav '" + nav_ + "': expected strapdown or thesis");
-        c = common_choices(format_, vehicle_, algorithms_, !no_mag_, jobs_);
+        c = common_choices(format_, vehicle_, algorithms_, !no_mag_, jobs_, bias_from_);
         if (!shape_.empty()) {
             named = sim::make_experiment(shape_);
             if (!named || named->kind != sim::ExperimentKind::ground_path) {
@@ -303,6 +312,7 @@ int AnalyzeCommand::run_recording() {
     options.vehicle = c.vehicle;
     options.use_mag = !no_mag_;
     options.rate_hz = run.rate_hz;
+    options.bias_from = c.bias_from;
     std::vector<ErrorRow> rows(c.algorithms.size());
     try {
         parallel_for(c.algorithms.size(), c.jobs, [&](std::size_t i) {
@@ -357,7 +367,7 @@ int AnalyzeCommand::run_study() {
         if (nav_.empty() || nav_ == "both") navs = {"strapdown", "thesis"};
         else if (nav_ == "strapdown" || nav_ == "thesis") navs = {nav_};
         else throw UsageError("--nav '" + nav_ + "': expected strapdown, thesis or both");
-        c = common_choices(format_, vehicle_, algorithms_, !no_mag_, jobs_);
+        c = common_choices(format_, vehicle_, algorithms_, !no_mag_, jobs_, bias_from_);
         const auto seed = parse_number<std::uint64_t>(seed_);
         if (!seed) throw UsageError("--seed must be a whole number 0..18446744073709551615, got '" + seed_ + "'");
         const auto rate = parse_number<double>(rate_);
@@ -380,6 +390,7 @@ int AnalyzeCommand::run_study() {
         base.rate_hz = *rate;
         base.vehicle = c.vehicle;
         base.use_mag = !no_mag_;
+        base.bias_from = c.bias_from;
         base.mag_calibration = mag_calibration_;
         base.accel_calibration = accel_calibration_;
         base.gyro_calibration = gyro_calibration_;
@@ -575,7 +586,7 @@ int AnalyzeCommand::run_dataset() {
         if (!v) throw UsageError("--vehicle '" + vehicle_ + "': expected board, foot or free");
         // navigate's default estimator unless the algorithms are named.
         const std::string algorithms = sub_->count("--algorithms") ? algorithms_ : std::string(default_estimator_for(*v, !no_mag_));
-        c = common_choices(format_, vehicle_, algorithms, !no_mag_, jobs_);
+        c = common_choices(format_, vehicle_, algorithms, !no_mag_, jobs_, bias_from_);
         for (const std::string& g : seed_groups_) groups.push_back(parse_seed_group(g));
         experiments = parse_experiments(experiments_, true);
     } catch (const UsageError& e) {
@@ -713,6 +724,7 @@ int AnalyzeCommand::run_dataset() {
                 options.vehicle = c.vehicle;
                 options.use_mag = !no_mag_;
                 options.rate_hz = run.rate_hz;
+                options.bias_from = c.bias_from;
                 for (std::size_t a = 0; a < na; ++a) {
                     const ExperimentResult r = navigate_study_run(run, c.algorithms[a], options);
                     ErrorRow row = error_row(r);

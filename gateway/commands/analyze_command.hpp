@@ -34,6 +34,7 @@ private:
     std::string dataset_;
     std::vector<std::string> seed_groups_;
     std::string mag_env_ = "none";
+    std::string bias_from_;
     bool no_mag_ = false, all_experiments_ = false, per_experiment_ = false;
 };
 

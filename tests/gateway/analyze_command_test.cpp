@@ -1,6 +1,7 @@
 // `reckon-gateway analyze` run in-process through its CLI11 definition, on a square-4 recording
 // simulated here (common/sim), and on broken inputs for every error path.
 #include "gateway/commands/analyze_command.hpp"
+#include "gateway/commands/navigate_command.hpp"
 
 #include "common/eval/experiment_study.hpp"
 #include "common/fusion/estimator_registry.hpp"
@@ -388,6 +389,45 @@ TEST_F(AnalyzeCommandTest, AcceptsTheNodesRawLogAndBothPipelines) {
     EXPECT_EQ(lines_of(imu.out).size(), with_imu_variant + 1);
 }
 
+TEST_F(AnalyzeCommandTest, BiasFromChoosesTheRestsTheGyroBiasComesFromAsNavigateDoes) {
+    // --bias-from reaches the pipeline, with navigate's defaults: rests for the foot, the
+    // starting rest for the board (the accuracy of each is pinned in tests/common).
+    const std::string in = write("run.csv", square4_csv());
+    const auto rows = [&](std::vector<std::string> extra) {
+        std::vector<std::string> args = {"--input", in, "--shape", "square-4", "--algorithms", "madgwick,mahony",
+                                         "--no-mag", "--format", "csv", "--jobs", "1"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const Outcome r = analyze(args);
+        EXPECT_EQ(r.status, 0) << r.err;
+        return r.out;
+    };
+    const std::string foot_default = rows({"--vehicle", "foot"});
+    EXPECT_EQ(foot_default, rows({"--vehicle", "foot", "--bias-from", "rests"}));
+    EXPECT_NE(foot_default, rows({"--vehicle", "foot", "--bias-from", "start"}));
+    const std::string board_default = rows({});
+    EXPECT_EQ(board_default, rows({"--bias-from", "start"}));
+    EXPECT_NE(board_default, rows({"--bias-from", "rests"}));
+
+    // The same path as navigate's: the final error analyze reports for the foot with the rests
+    // is the distance of navigate's last point from the square's end.
+    const Outcome nav = testing::run_command<NavigateCommand>(
+        "navigate", {"--input", in, "--vehicle", "foot", "--no-mag", "--algorithm", "madgwick", "--output", write("t.csv", "")});
+    ASSERT_EQ(nav.status, 0) << nav.err;
+    std::ifstream track(dir.path() / "t.csv");
+    std::string line, last;
+    std::getline(track, line);  // header
+    while (std::getline(track, line)) last = line;
+    const auto cells = split(last, ',');
+    ASSERT_GE(cells.size(), 4u);
+    const Eigen::Vector2d end = sim::make_experiment("square-4")->vertices_m.back();
+    const double nav_final_m = std::sqrt(std::pow(number(cells[1]) - end.x(), 2) + std::pow(number(cells[2]) - end.y(), 2) +
+                                         std::pow(number(cells[3]), 2));
+    const auto j = nlohmann::json::parse(analyze({"--input", in, "--shape", "square-4", "--algorithms", "madgwick", "--no-mag",
+                                                  "--vehicle", "foot", "--format", "json"})
+                                             .out);
+    EXPECT_NEAR(j.at("results").at(0).at("final_m").get<double>(), nav_final_m, 1e-6);
+}
+
 TEST_F(AnalyzeCommandTest, CalibrationIsApplied) {
     const std::string in = write("run.csv", square4_csv());
     // A gyro "bias" of 0.05 rad/s (3 deg/s) turns the track: the score must get worse.
@@ -434,7 +474,15 @@ TEST_F(AnalyzeCommandTest, UsageErrorsExitTwoAndNameTheFlag) {
         {{"--input", in, "--shape", "square-4", "--gyro-calibration", "still-mean"}, "--gyro-calibration only applies to --all-experiments"},
         {{"--input", in, "--shape", "square-4", "--per-experiment"}, "--per-experiment only applies to --all-experiments and --dataset"},
         {{"--all-experiments", "--experiments", "line-4,hexagon"}, "--experiments: unknown experiment 'hexagon'"},
+        {{"--all-experiments", "--experiments", "hexagon,hexagon"}, "--experiments: unknown experiment 'hexagon'"},
+        {{"--all-experiments", "--experiments", "line-4,square-4,line-4"}, "--experiments: 'line-4' is listed twice"},
+        {{"--dataset", in, "--experiments", "line-4,line-4"}, "--experiments: 'line-4' is listed twice"},
+        {{"--dataset", in, "--experiments", "line-4,"}, "--experiments: '' is not the name of a run"},
+        {{"--input", in, "--shape", "square-4", "--algorithms", "kalman,kalman"}, "--algorithms: unknown algorithm 'kalman'"},
         {{"--all-experiments", "--mag-env", "steel"}, "--mag-env 'steel': expected none, floor, scooter"},
+        {{"--input", in, "--shape", "square-4", "--bias-from", "end"}, "--bias-from 'end': expected start or rests"},
+        {{"--all-experiments", "--bias-from", "both"}, "--bias-from 'both': expected start or rests"},
+        {{"--dataset", in, "--bias-from", "Rests"}, "--bias-from 'Rests': expected start or rests"},
         {{"--input", in, "--shape", "square-4", "--mag-env", "floor"}, "--mag-env only applies to --all-experiments"},
     };
     for (const Case& c : cases) {
