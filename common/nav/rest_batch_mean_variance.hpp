@@ -31,8 +31,8 @@ inline constexpr std::size_t kRestMinBatchSamples = 10;
 /// not stationary (a foot creeping into its first step or settling after its last, a slow
 /// turn) has serially correlated batch means: their lag-1 autocorrelation rho says how many of
 /// the B are independent, B_eff = B (1 - rho) / (1 + rho) (the AR(1) effective sample size), at
-/// least 1 (then the mean is known to its wander s_B^2, what a trend leaves). Never below the
-/// white-noise figure. Fewer than two batches: the white-noise figure of the readings' own
+/// least 1 (then the mean is known to its wander s_B^2, what a trend leaves); two batches cannot
+/// show a correlation and count as one. Never below the white-noise figure. Fewer than two batches: the white-noise figure of the readings' own
 /// variance (below 2 readings: infinity).
 Eigen::Vector3d rest_batch_mean_variance_rads2(const std::vector<Eigen::Vector3d>& readings);
 
