@@ -216,11 +216,15 @@ void ReckonEstimator::estimate_bias(const Eigen::Matrix3d& r, const Eigen::Vecto
     st.bias_interval_s = 0.0;
     st.bias_correction_xy.setZero();
 
-    // The bias variance grows from 0 back to the prior in the forgetting time: v = sigma0^2 t / T.
+    // The bias is a random walk that wanders by sigma_drift in the forgetting time: v = sigma_d^2 t / T
+    // (VQF's process noise: 0.1 deg/s per 100 s). It used to be the prior (0.5 deg/s per 100 s),
+    // 25 times the variance, which let the motion measurement below pull the estimate around
+    // within seconds (BROAD trial 29: -0.2 -> -1.5 deg/s during fast motion, true -0.2, a heading
+    // lag of bias error x tau_mag, 5-9 deg).
     // In motion the vertical earth-frame part of the bias is not observable from the
     // accelerometer; it is forgotten much more slowly so that what rest phases taught survives.
-    const double s0 = params_.bias_sigma_init_rads;
-    const double v = params_.bias_forgetting_time_s > 0.0 ? s0 * s0 * t / params_.bias_forgetting_time_s : 0.0;
+    const double sd = params_.bias_sigma_drift_rads;
+    const double v = params_.bias_forgetting_time_s > 0.0 ? sd * sd * t / params_.bias_forgetting_time_s : 0.0;
     st.bias.predict(v, r.row(2).transpose(), at_rest ? 1.0 : params_.bias_vertical_forgetting_factor);
 
     // Successive low-passed values are not independent: one filter time constant carries about
@@ -237,8 +241,14 @@ void ReckonEstimator::estimate_bias(const Eigen::Matrix3d& r, const Eigen::Vecto
         // the low-passed specific force follows that drift through the same filter, and the
         // correction takes it out, so correction / t = -LP(R e) in the horizontal plane. LP is
         // linear, so: LP(R) b = LP(R b_est) - correction / t, a linear measurement of b.
-        const double sm = params_.bias_sigma_motion_rads;
-        const double var = sm * sm * std::max(params_.tau_acc_s, t) / t;
+        // Its error is not sensor noise but whatever non-gravitational specific force survives
+        // the low-pass in I (centripetal force of a lever arm, gyro scale error smearing I): it
+        // is correlated over the motion's own time scale, seconds, so it must be averaged over
+        // far longer. VQF's noise does that: with r = s^4 / v + s^2 the estimate settles at std
+        // s under continuous motion, with a time constant of about T s / sigma_d (100 s).
+        // (Before: one measurement of std s per tau_acc, a 3.5 s time constant.)
+        const double sm2 = params_.bias_sigma_motion_rads * params_.bias_sigma_motion_rads;
+        const double var = v > 0.0 ? sm2 * sm2 / v + sm2 : sm2 * std::max(params_.tau_acc_s, t) / t;
         const Eigen::Vector2d z = rb_lp - correction / t;
         st.bias.correct(r_lp.head<3>(), z.x(), var);
         st.bias.correct(r_lp.tail<3>(), z.y(), var);
@@ -314,8 +324,9 @@ constexpr ParamSpec kReckonParams[] = {
     {"motion_bias", "1", 1.0, 1.0, 0.0, 1.0, "1: estimate the gyro bias in motion"},
     {"mag_rejection", "1", 1.0, 1.0, 0.0, 1.0, "1: reject the magnetometer while it is disturbed"},
     {"bias_sigma_init", "rad/s", 0.5 * kDeg, 0.5 * kDeg, 0.0, 1.0, "prior std of the gyro bias"},
-    {"bias_forgetting_time", "s", 100.0, 100.0, 1.0, 1e6, "bias variance returns to the prior in this time"},
-    {"bias_sigma_motion", "rad/s", 0.1 * kDeg, 0.1 * kDeg, 1e-6, 1.0, "noise of the motion bias measurement"},
+    {"bias_forgetting_time", "s", 100.0, 100.0, 1.0, 1e6, "the bias wanders by bias_sigma_drift in this time"},
+    {"bias_sigma_drift", "rad/s", 0.1 * kDeg, 0.1 * kDeg, 1e-6, 1.0, "how far the true bias wanders in bias_forgetting_time"},
+    {"bias_sigma_motion", "rad/s", 0.1 * kDeg, 0.1 * kDeg, 1e-6, 1.0, "std the bias estimate settles at in continuous motion"},
     {"bias_sigma_rest", "rad/s", 0.03 * kDeg, 0.03 * kDeg, 1e-6, 1.0, "noise of the rest bias measurement"},
     {"rest_gyro_threshold", "rad/s", 2.0 * kDeg, 2.0 * kDeg, 0.0, 1.0, "rest: gyro deviation and magnitude"},
     {"rest_acc_threshold", "m/s^2", 0.5, 0.5, 0.0, 10.0, "rest: specific-force deviation"},
@@ -345,6 +356,7 @@ EstimatorInfo reckon_registration() {
         p.mag_disturbance_rejection = v.at("mag_rejection") >= 0.5;
         p.bias_sigma_init_rads = v.at("bias_sigma_init");
         p.bias_forgetting_time_s = v.at("bias_forgetting_time");
+        p.bias_sigma_drift_rads = v.at("bias_sigma_drift");
         p.bias_sigma_motion_rads = v.at("bias_sigma_motion");
         p.bias_sigma_rest_rads = v.at("bias_sigma_rest");
         p.rest.gyro_threshold_rads = v.at("rest_gyro_threshold");

@@ -35,9 +35,15 @@ struct ReckonParams {
     bool mag_delay_estimation = true;        ///< estimate the magnetometer's delay (else use mag_delay.prior_s)
 
     double bias_sigma_init_rads = 0.0087266463;    ///< 0.5 deg/s: prior std of the bias [rad/s]
-    double bias_forgetting_time_s = 100.0;         ///< bias variance grows back to the prior in this time [s]
+    double bias_forgetting_time_s = 100.0;         ///< the bias random-walks by bias_sigma_drift in this time [s]
+    /// 0.1 deg/s: how far the true bias wanders in bias_forgetting_time_s (VQF's process noise;
+    /// a MEMS gyro at a steady temperature drifts far less than its turn-on uncertainty) [rad/s]
+    double bias_sigma_drift_rads = 0.0017453293;
     double bias_clip_rads = 0.034906585;           ///< 2 deg/s: largest bias estimate per axis [rad/s]
-    double bias_sigma_motion_rads = 0.0017453293;  ///< 0.1 deg/s: noise of the motion measurement [rad/s]
+    /// 0.1 deg/s: std the motion-only bias estimate settles at under continuous motion (VQF's
+    /// definition); with bias_sigma_drift it sets the motion learning time to about
+    /// bias_forgetting_time_s * bias_sigma_motion / bias_sigma_drift (100 s) [rad/s]
+    double bias_sigma_motion_rads = 0.0017453293;
     double bias_vertical_forgetting_factor = 1e-4; ///< in motion, the unobservable vertical bias is forgotten this much slower [1]
     double bias_sigma_rest_rads = 0.00052359878;   ///< 0.03 deg/s: noise of the rest measurement [rad/s]
 

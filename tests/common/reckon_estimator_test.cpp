@@ -3,6 +3,9 @@
 // magnetometer delay, the IMU-only variant, snapshots and odd steps.
 // GCC 12 reports Eigen temporaries returned through std::function<Vector3d(double)> as
 // uninitialised (a known false positive of its SRA pass); the values are initialised.
+// A rate lambda must name its return type (-> Eigen::Vector3d) when it returns an arithmetic
+// expression: `0.5 * tumble(t)` alone returns an Eigen expression that refers to the temporary
+// tumble(t), destroyed before std::function converts it (two tests read garbage that way).
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
@@ -49,6 +52,7 @@ struct Simulation {
     Eigen::Vector3d gyro_bias_rads = Eigen::Vector3d::Zero();
     double gyro_noise_rads = 0.002, acc_noise_mps2 = 0.03, mag_noise_uT = 0.3;
     double mag_delay_s = 0.0;
+    Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero();  ///< accelerometer offset from the centre of rotation
     std::function<Eigen::Vector3d(double)> rate = [](double) { return Eigen::Vector3d::Zero(); };
     std::function<Eigen::Vector3d(double)> field_enu = [](double) { return kFieldEnu_uT; };
     std::mt19937 rng{42};
@@ -71,7 +75,10 @@ struct Simulation {
         ImuSample s;
         s.t_s = t;
         s.gyro_rads = w + gyro_bias_rads + noise(gyro_noise_rads);
-        s.acc_mps2 = q.conjugate() * Eigen::Vector3d(0, 0, 9.81) + noise(acc_noise_mps2);
+        // A point at lever_arm_m from the centre of rotation also feels w' x r + w x (w x r).
+        const Eigen::Vector3d w_new = rate(t), w_dot = (w_new - w) / dt_s;
+        const Eigen::Vector3d lever_acc = w_dot.cross(lever_arm_m) + w_new.cross(w_new.cross(lever_arm_m));
+        s.acc_mps2 = q.conjugate() * Eigen::Vector3d(0, 0, 9.81) + lever_acc + noise(acc_noise_mps2);
         s.mag_uT = q_mag.conjugate() * field_enu(t) + noise(mag_noise_uT);
         return s;
     }
@@ -205,6 +212,32 @@ TEST(ReckonEstimator, LearnsTheHorizontalGyroBiasInMotion) {
     EXPECT_LT((est.gyro_bias_rads() - sim.gyro_bias_rads).norm(), 0.25 * sim.gyro_bias_rads.norm());
 }
 
+TEST(ReckonEstimator, FastMotionDoesNotCorruptTheBiasLearntAtRest) {
+    // BROAD trial 29: the bias learnt at rest (-0.21 deg/s about z) was pulled to -1.5 deg/s within
+    // a minute of fast motion, although the gyro's true offset had not changed (the rests before
+    // and after agree, and so does the gyro against the optical truth); the heading then lagged
+    // by that error times tau_mag. The motion measurement comes from the accelerometer, whose
+    // non-gravitational part (here the centripetal and tangential force of a 7 cm lever arm, a
+    // board turned in the hand, at several rad/s) does not average out within tau_acc. It must
+    // be averaged over much longer. Measured: 0.011 deg/s at worst (the rest estimate's own
+    // error); 0.059 deg/s when the motion learning took 3.5 s.
+    Simulation sim;
+    sim.gyro_bias_rads = Eigen::Vector3d(0.3, -0.2, -0.2) * kDeg;
+    sim.lever_arm_m = Eigen::Vector3d(0.06, 0.04, 0.02);
+    sim.rate = [](double t) -> Eigen::Vector3d {
+        if (t < 30.0) return Eigen::Vector3d::Zero();
+        return {4.0 * std::sin(2.1 * t), 3.0 * std::sin(1.3 * t + 0.5), 5.0 * std::sin(1.7 * t + 1.0)};
+    };
+    ReckonEstimator est;
+    sim.run(est, 30.0);
+    ASSERT_LT((est.gyro_bias_rads() - sim.gyro_bias_rads).norm(), 0.03 * kDeg);
+    double worst = 0.0;
+    sim.run(est, 90.0, [&](const Estimator&) {
+        worst = std::max(worst, (est.gyro_bias_rads() - sim.gyro_bias_rads).norm());
+    });
+    EXPECT_LT(worst, 0.03 * kDeg);
+}
+
 TEST(ReckonEstimator, HeadingConvergesFromAWrongStart) {
     Simulation sim;
     sim.q = from_euler_zyx({5 * kDeg, 10 * kDeg, 40 * kDeg});
@@ -230,7 +263,7 @@ TEST(ReckonEstimator, RejectsAMagneticDisturbance) {
     };
     auto run = [&](bool rejection, double& worst_during, bool& flagged) {
         Simulation sim;
-        sim.rate = [](double t) { return 0.5 * tumble(t); };
+        sim.rate = [](double t) -> Eigen::Vector3d { return 0.5 * tumble(t); };
         sim.field_enu = field;
         ReckonParams p;
         p.mag_disturbance_rejection = rejection;
@@ -257,7 +290,7 @@ TEST(ReckonEstimator, AcceptsANewHomogeneousFieldAfterAWhile) {
     // turns there, the new field becomes the reference and the heading is corrected again.
     const Eigen::Vector3d new_field(0.0, 30.0, -40.0);
     Simulation sim;
-    sim.rate = [](double t) { return 0.6 * tumble(t); };
+    sim.rate = [](double t) -> Eigen::Vector3d { return 0.6 * tumble(t); };
     sim.field_enu = [&](double t) {
         Eigen::Vector3d b_uT = t < 30.0 ? kFieldEnu_uT : new_field;
         return b_uT;
@@ -331,7 +364,11 @@ TEST(ReckonEstimator, ImuOnlyVariantKeepsTheInclinationAndFollowsTheGyro) {
     sim.run(est, 10.0);  // (the start is not at rest: the bias is learnt in motion only)
     double worst = 0.0;
     sim.run(est, 120.0, [&](const Estimator& e) { worst = std::max(worst, inclination_error_rad(e.orientation(), sim.q)); });
-    EXPECT_LT(worst, 1.0 * kDeg);
+    // 1.13 deg measured: the motion-only bias learning takes about 100 s (VQF's noise model, see
+    // FastMotionDoesNotCorruptTheBiasLearntAtRest), and until then the unlearnt part of a
+    // 0.54 deg/s bias tilts the estimate by about bias x tau_acc (1.6 deg at most). It was
+    // below 1 deg when the motion learning took 3.5 s and followed every acceleration.
+    EXPECT_LT(worst, 1.5 * kDeg);
     EXPECT_TRUE(est.flags().mag_ignored);
 }
 
@@ -356,7 +393,7 @@ TEST(ReckonEstimator, DoesNotDependOnTheSamplingRate) {
         Simulation sim;
         sim.dt_s = dt;
         sim.gyro_bias_rads = Eigen::Vector3d(0.5, -0.5, 0.3) * kDeg;
-        sim.rate = [](double t) { return t < 20.0 ? Eigen::Vector3d::Zero() : tumble(t); };
+        sim.rate = [](double t) -> Eigen::Vector3d { return t < 20.0 ? Eigen::Vector3d::Zero() : tumble(t); };
         ReckonEstimator est;
         sim.run(est, 80.0);
         bias = est.gyro_bias_rads();
