@@ -49,9 +49,29 @@ function(reckon_set_warnings target)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
   if(RECKON_FUZZ_INSTRUMENT)
-    # Coverage for the fuzzers in the code they call; ASan and UBSan so that what they find is seen.
-    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+    # ASan and UBSan everywhere, so that what the fuzzers and the suites run into is seen. The
+    # fuzzers' coverage is added only where hostile input is parsed (reckon_fuzz_coverage below).
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# libFuzzer's coverage (-fsanitize=fuzzer-no-link) costs about 30 % of a file's compile time under
+# clang (the gateway's heaviest batch: 142 -> 98 s). It guides the fuzzers only through the code
+# that reads what they feed it, so it goes on the libraries that parse requests, frames, key and
+# configuration files (reckon_fuzz_coverage TARGET) and on the parsers inside reckon_common
+# (reckon_fuzz_coverage SOURCES ...), not on the estimators, the simulator or the tests.
+function(reckon_fuzz_coverage kind)
+  if(NOT RECKON_FUZZ_INSTRUMENT)
+    return()
+  endif()
+  if(kind STREQUAL "TARGET")
+    target_compile_options(${ARGV1} PRIVATE -fsanitize=fuzzer-no-link)
+  elseif(kind STREQUAL "SOURCES")
+    # A source with its own options leaves its unity batch and compiles alone.
+    set_property(SOURCE ${ARGN} APPEND PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+  else()
+    message(FATAL_ERROR "reckon_fuzz_coverage: TARGET name or SOURCES files..., not ${kind}")
   endif()
 endfunction()
 

@@ -27,6 +27,10 @@ add_library(reckon_common
   wire/lora_airtime.cpp
   wire/wire_error.cpp
 )
+# The parsers of what arrives from outside, for the fuzz targets' coverage (tests/fuzz).
+reckon_fuzz_coverage(SOURCES
+  config/host_port.cpp config/json_fields.cpp config/lora_settings.cpp config/mounting.cpp
+  data/imu_csv.cpp eval/leg_error.cpp wire/key_file.cpp)
 # Includes are spelled from the repository root ("common/math/quaternion.hpp") so that a reader
 # always knows which layer a header belongs to.
 target_include_directories(reckon_common PUBLIC ${PROJECT_SOURCE_DIR})

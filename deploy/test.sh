@@ -14,10 +14,13 @@ stage_names=()
 stage_seconds=()
 started=$SECONDS
 clang_pid=
+install_pid=
 report() {
   local rc=$?
-  # A clang build still running beside a failed ctest goes with it (its own process group).
+  # A clang build still running beside a failed ctest goes with it (its own process group). An
+  # install still running is waited for, never killed: dpkg must not stop half-way.
   [ -n "$clang_pid" ] && kill -- "-$clang_pid" 2>/dev/null
+  [ -n "$install_pid" ] && wait "$install_pid" 2>/dev/null
   printf '\ndeploy/test.sh: stage times\n'
   for i in "${!stage_names[@]}"; do printf '  %-46s %5d s\n' "${stage_names[$i]}" "${stage_seconds[$i]}"; done
   printf '  %-46s %5d s%s\n' "total" $((SECONDS - started)) "$([ $rc -ne 0 ] && echo "  (failed, exit $rc)")"
@@ -32,11 +35,27 @@ stage() {
   stage_seconds+=($((SECONDS - t0)))
 }
 
-stage "install dependencies" bash deploy/install-deps.sh
+# What the build needs first; the rest (Chromium and clang, most of the download) installs beside
+# the gcc build, which keeps both cores busy while apt mostly waits on the network and the disk.
+stage "install dependencies (to build)" bash deploy/install-deps.sh build
+mkdir -p "$build_dir"
+install_log="$build_dir/install-rest.log"
+bash deploy/install-deps.sh all >"$install_log" 2>&1 &
+install_pid=$!
+wait_for_install() {
+  local rc=0
+  wait "$install_pid" || rc=$?
+  install_pid=
+  cat "$install_log"
+  return $rc
+}
 # Line tables are all a failing test's backtrace needs; full debug information (-g) costs about a
 # sixth of a file's compile time (websocket_session_test.cpp: 74 s with -g, 61 s with -g1) and
-# more of the link; the code generated is the same.
-stage "build (gcc, warnings are errors)" env RECKON_DEBUG_INFO=lines bash deploy/build.sh
+# more of the link; the code generated is the same. The browser test must be configured, not
+# quietly left out for want of Node.js.
+stage "build (gcc, warnings are errors)" env RECKON_DEBUG_INFO=lines \
+  RECKON_CMAKE_ARGS="-DRECKON_REQUIRE_BROWSER_TEST=ON ${RECKON_CMAKE_ARGS:-}" bash deploy/build.sh
+stage "install dependencies (the rest, beside the build)" wait_for_install
 # The browser test's only npm dependency, at the version and sha512 the lock file pins.
 stage "playwright-core (browser test)" bash deploy/fetch-browser-deps.sh
 
@@ -44,10 +63,12 @@ stage "playwright-core (browser test)" bash deploy/fetch-browser-deps.sh
 # fuzz targets run a short fixed-seed session each, and the suites below run again with every
 # memory and undefined-behaviour error fatal.
 SANITIZED_SUITES=(reckon_wire_tests reckon_hw_tests reckon_gateway_tests reckon_node_tests reckon_integration_tests)
-# -O1 with line tables, as the sanitizers' documentation advises: about half the compile time of
-# -O2 -g under instrumentation, and reports still name file and line.
+# -O0 with line tables: under instrumentation a file compiles in 40-60 % less time than at -O1
+# (the gateway's heaviest batch 142 -> 46 s, a test batch 119 -> 50 s), and the suites here wait
+# on sockets and timers far more than they compute; reports still name file and line. The
+# sanitizers' documentation suggests -O1 for speed, which this build does not need.
 stage "configure (clang, sanitizers)" cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O0 -gline-tables-only -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ -DRECKON_UNITY_BUILD="${RECKON_UNITY_BUILD:-ON}" -DRECKON_SANITIZE=ON -DRECKON_FUZZ_INSTRUMENT=ON -DRECKON_WARNINGS_AS_ERRORS=ON \
   ${RECKON_CMAKE_ARGS:-}
 # The clang build runs beside the gcc ctest at the lowest priority: the tests get the CPU whenever

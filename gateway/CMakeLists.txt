@@ -43,9 +43,10 @@ add_library(reckon_gateway_lib STATIC
   key_directory.cpp
   receipt_window.cpp
 )
-target_link_libraries(reckon_gateway_lib PUBLIC reckon_common reckon_hw reckon_gateway_store reckon_text_file Boost::system Boost::headers
+target_link_libraries(reckon_gateway_lib PUBLIC reckon_common reckon_hw reckon_gateway_store reckon_text_file reckon_boost_net
   nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 reckon_set_warnings(reckon_gateway_lib)
+reckon_fuzz_coverage(TARGET reckon_gateway_lib)  # the HTTP routers, configuration and key files
 
 add_executable(reckon-gateway main.cpp)
 target_link_libraries(reckon-gateway PRIVATE reckon_gateway_lib CLI11::CLI11)

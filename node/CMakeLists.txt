@@ -14,9 +14,10 @@ add_library(reckon_node_lib STATIC
   recorder.cpp
   run_flags.cpp
 )
-target_link_libraries(reckon_node_lib PUBLIC reckon_common reckon_hw Boost::system Boost::headers nlohmann_json::nlohmann_json
+target_link_libraries(reckon_node_lib PUBLIC reckon_common reckon_hw reckon_boost_net nlohmann_json::nlohmann_json
   OpenSSL::Crypto Threads::Threads CLI11::CLI11)
 reckon_set_warnings(reckon_node_lib)
+reckon_fuzz_coverage(TARGET reckon_node_lib)  # the HTTP routers, configuration and key files
 
 add_executable(reckon-node main.cpp)
 target_link_libraries(reckon-node PRIVATE reckon_node_lib CLI11::CLI11)

@@ -105,6 +105,10 @@ add_subdirectory(integration)
 
 # The dashboard in a real headless Chromium, against the real binaries (tests/browser/README).
 find_program(NODE_EXECUTABLE node)
+option(RECKON_REQUIRE_BROWSER_TEST "Refuse to configure without Node.js instead of leaving the browser test out (deploy/test.sh)" OFF)
+if(NOT NODE_EXECUTABLE AND RECKON_REQUIRE_BROWSER_TEST)
+  message(FATAL_ERROR "Node.js (node) not found: the browser test needs it (apt-get install nodejs, or bash deploy/install-deps.sh)")
+endif()
 if(NODE_EXECUTABLE)
   add_test(NAME browser.dashboard
            COMMAND ${NODE_EXECUTABLE} --test ${CMAKE_CURRENT_SOURCE_DIR}/browser/dashboard.test.mjs)

@@ -5,7 +5,7 @@ include(GoogleTest)
 # The clients and the process runner, compiled once for the tests and the load tool (tests/load).
 add_library(reckon_test_clients STATIC http_client.cpp process.cpp)
 target_include_directories(reckon_test_clients PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(reckon_test_clients PUBLIC Boost::system Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(reckon_test_clients PUBLIC reckon_boost_net nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_features(reckon_test_clients PUBLIC cxx_std_20)
 set_target_properties(reckon_test_clients PROPERTIES UNITY_BUILD OFF)  # two files, each heavy alone
 reckon_set_warnings(reckon_test_clients)
@@ -23,8 +23,7 @@ target_link_libraries(reckon_integration_tests PRIVATE
   reckon_common  # the wire codec, to send hand-made and corrupt frames
   reckon_hw      # an emulated radio of our own on the virtual air
   GTest::gtest_main
-  Boost::system
-  Boost::headers
+  reckon_boost_net
   nlohmann_json::nlohmann_json
   SQLite::SQLite3
   Threads::Threads
