@@ -14,6 +14,7 @@ add_executable(reckon_common_tests
   ${RECKON_MODULE_TEST_SOURCES}
   common/estimator_properties_test.cpp
   common/experiment_study_test.cpp
+  common/fuse_diagnostics_test.cpp
   common/gait_zero_velocity_detector_test.cpp
   common/gyro_bias_from_rests_test.cpp
   common/host_port_test.cpp

@@ -13,15 +13,24 @@ namespace reckon {
 /// (quaternion kinematics q̇ = ½ q ⊗ ω); J. Solà, "Quaternion kinematics for the error-state
 /// Kalman filter", arXiv:1711.02508, 2017, eq. 214 (zeroth-order integration, exact for a rate
 /// that is constant over the step).
-struct AngularRateParams {};  // nothing to tune: integration is exact for a constant rate
+///
+/// Its start: the attitude of the first sample with a usable accelerometer (the tilt, and the
+/// heading of the magnetometer's horizontal part when the sample has a plausible reading:
+/// orientation_from_acc_mag, exact at any attitude), unless reset() gave one. The gyro alone
+/// cannot know where it starts; the identity would be off by the whole attitude (159 deg on a
+/// sequence that does not start level and north). Samples before that one integrate from the
+/// identity and leave flags().initialising set.
+struct AngularRateParams {
+    bool start_from_magnetometer = true;  ///< false: the start is the tilt with yaw 0
+};
 
 class AngularRate final : public Estimator {
 public:
     explicit AngularRate(const AngularRateParams& p = {}) noexcept;
 
     /// Integrates `s.gyro_rads` [rad/s, body] over `dt_s` [s]. The accelerometer and magnetometer
-    /// are not read (flags().acc_ignored and mag_ignored are always set), but a non-finite
-    /// accelerometer still marks the sample as rejected, as for every estimator.
+    /// are read for the start only (flags().acc_ignored and mag_ignored are set on every later
+    /// sample), and a non-finite accelerometer marks the sample as rejected, as for every estimator.
     void update(const ImuSample& s, double dt_s) noexcept override;
     Eigen::Quaterniond orientation() const noexcept override { return q_; }
     void reset(const Eigen::Quaterniond& q0_body_to_enu) noexcept override;
@@ -30,8 +39,8 @@ public:
     bool uses_magnetometer() const noexcept override { return false; }
 
 private:
-    // Without reset() the integration starts from identity (body axes = ENU), as the reference
-    // does without q0: nothing else could tell it where it is.
+    AngularRateParams params_;
+    // Until the first usable accelerometer sample (or reset()) the integration runs from identity.
     Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
     EstimatorFlags flags_{};
 };

@@ -1,9 +1,11 @@
 #pragma once
 
 #include "common/fusion/estimator.hpp"
+#include "common/fusion/mag_rejection.hpp"
 
 #include <Eigen/Geometry>
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -15,5 +17,18 @@ namespace reckon {
 std::vector<Eigen::Quaterniond> run_estimator(Estimator& estimator, const std::vector<ImuSample>& samples,
                                               std::optional<double> fixed_rate_hz = std::nullopt,
                                               std::optional<Eigen::Quaterniond> q0 = std::nullopt);
+
+/// run_estimator's orientations with, per sample, whether the update rejected a magnetometer
+/// reading (mag_rejected(), 1 or 0), and the totals of a MagRejectionTracker over the run.
+struct DiagnosedRun {
+    std::vector<Eigen::Quaterniond> orientations;
+    std::vector<std::uint8_t> mag_rejected;  ///< one per sample: 1 rejected, 0 otherwise
+    MagRejectionTracker totals;
+};
+
+/// run_estimator (same steps, same orientations) that also records mag_rejected() per sample.
+DiagnosedRun run_estimator_diagnosed(Estimator& estimator, const std::vector<ImuSample>& samples,
+                                     std::optional<double> fixed_rate_hz = std::nullopt,
+                                     std::optional<Eigen::Quaterniond> q0 = std::nullopt);
 
 }  // namespace reckon

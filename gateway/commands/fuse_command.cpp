@@ -76,12 +76,54 @@ ParamArg parse_param(const std::string& text) {
     return {algorithm, key, value};
 }
 
+// "q0=w,x,y,z" or "algorithm.q0=w,x,y,z": the start attitude (body -> ENU), normalised. Empty
+// when `text` names another key; throws UsageError for a malformed, zero or non-finite one.
+struct StartArg {
+    std::string algorithm;
+    Eigen::Quaterniond q0;
+};
+
+std::optional<StartArg> parse_start(const std::string& text) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos) return std::nullopt;
+    std::string key = text.substr(0, eq), algorithm;
+    if (const auto dot = key.find('.'); dot != std::string::npos) {
+        algorithm = key.substr(0, dot);
+        key = key.substr(dot + 1);
+    }
+    if (key != "q0") return std::nullopt;
+    const std::string value = text.substr(eq + 1);
+    const std::string why = "--param '" + text + "': q0 must be four finite numbers w,x,y,z, not all zero";
+    double c[4] = {};
+    const char* p = value.data();
+    const char* const end = value.data() + value.size();
+    for (int i = 0; i < 4; ++i) {
+        const auto [next, ec] = std::from_chars(p, end, c[i]);
+        if (ec != std::errc{} || !std::isfinite(c[i])) throw UsageError(why);
+        p = next;
+        if (i < 3) {
+            if (p == end || *p != ',') throw UsageError(why);
+            ++p;
+        }
+    }
+    if (p != end) throw UsageError(why);
+    Eigen::Quaterniond q(c[0], c[1], c[2], c[3]);
+    const double n = q.norm();
+    // A norm that is 0, overflows or underflows has no direction to normalise.
+    if (!(std::isfinite(n) && n > 1e-9)) throw UsageError(why);
+    q.coeffs() /= n;
+    return StartArg{algorithm, q};
+}
+
 struct Job {
     const EstimatorInfo* info;
     bool use_mag;
     ParamValues overrides;
     std::unique_ptr<Estimator> estimator;
     std::vector<Eigen::Quaterniond> result;
+    std::optional<Eigen::Quaterniond> q0;    ///< --param q0: the start attitude
+    std::vector<std::uint8_t> mag_rejected;  ///< --diagnostics only: mag_rejected() per sample
+    MagRejectionTracker mag_totals;          ///< --diagnostics only
 };
 
 }  // namespace
@@ -91,11 +133,16 @@ FuseCommand::FuseCommand(CLI::App& app)
     sub_->add_flag("--list", list_, "list the algorithms, their sensors and parameters, and exit");
     sub_->add_option("--algorithm", algorithm_, "registry name, or 'all' (see --list)");
     sub_->add_flag("--no-mag", no_mag_, "ignore the magnetometer: IMU-only variants");
-    sub_->add_option("--param", params_, "key=value (or algorithm.key=value with 'all'); repeatable");
+    sub_->add_option("--param", params_,
+                     "key=value (or algorithm.key=value with 'all'); repeatable; q0=W,X,Y,Z starts from that "
+                     "attitude (body->ENU, normalised) instead of the first sample's");
     sub_->add_option("--rate", rate_hz_, "force a fixed step of 1/HZ instead of each row's own time difference");
     sub_->add_option("--input", input_, "IMU CSV with t,gx,gy,gz,ax,ay,az,mx,my,mz (s, rad/s, m/s^2, uT)");
     sub_->add_option("--output", output_, "quaternion CSV t,qw,qx,qy,qz (+ algorithm with 'all')");
     sub_->add_flag("--score", score_, "print total/heading/inclination RMSE against qw_true..qz_true (and eval)");
+    sub_->add_flag("--diagnostics", diagnostics_,
+                   "add a mag_rejected column to --output (1: the update rejected the sample's magnetometer reading) "
+                   "and print each algorithm's count of rejected readings on stderr");
 }
 
 int FuseCommand::run() {
@@ -121,7 +168,7 @@ int FuseCommand::run() {
                 if (!all) throw UsageError(std::string(info.name) + " needs the magnetometer: it has no --no-mag variant");
                 continue;  // 'all' with --no-mag: the algorithms that can do without it
             }
-            jobs.push_back({&info, !no_mag_ && info.magnetometer != SensorUse::none, {}, nullptr, {}});
+            jobs.push_back({&info, !no_mag_ && info.magnetometer != SensorUse::none, {}, nullptr, {}, {}, {}, {}});
         }
         if (jobs.empty()) {
             std::string known;
@@ -129,6 +176,20 @@ int FuseCommand::run() {
             throw UsageError("--algorithm: unknown algorithm '" + algorithm_ + "' (known: " + known + ", all)");
         }
         for (const std::string& text : params_) {
+            if (const auto start = parse_start(text)) {
+                if (start->algorithm.empty() && all) {
+                    throw UsageError("--param '" + text + "': with --algorithm all, name the algorithm: ALGORITHM.q0=W,X,Y,Z");
+                }
+                bool used = false;
+                for (Job& j : jobs) {
+                    if (start->algorithm.empty() || start->algorithm == j.info->name) {
+                        j.q0 = start->q0;
+                        used = true;
+                    }
+                }
+                if (!used) throw UsageError("--param '" + text + "': no algorithm '" + start->algorithm + "' in this run");
+                continue;
+            }
             const ParamArg p = parse_param(text);
             if (p.algorithm.empty() && all) {
                 throw UsageError("--param '" + text + "': with --algorithm all, name the algorithm: ALGORITHM.KEY=VALUE");
@@ -176,7 +237,17 @@ int FuseCommand::run() {
     std::vector<std::thread> threads;
     for (unsigned w = 0; w < workers; ++w) {
         threads.emplace_back([&, w] {
-            for (std::size_t i = w; i < jobs.size(); i += workers) jobs[i].result = run_estimator(*jobs[i].estimator, rec.samples, rate);
+            for (std::size_t i = w; i < jobs.size(); i += workers) {
+                Job& j = jobs[i];
+                if (!diagnostics_) {
+                    j.result = run_estimator(*j.estimator, rec.samples, rate, j.q0);
+                    continue;
+                }
+                DiagnosedRun run = run_estimator_diagnosed(*j.estimator, rec.samples, rate, j.q0);
+                j.result = std::move(run.orientations);
+                j.mag_rejected = std::move(run.mag_rejected);
+                j.mag_totals = run.totals;
+            }
         });
     }
     for (auto& t : threads) t.join();
@@ -187,8 +258,8 @@ int FuseCommand::run() {
         PartialFile out(output_, "--output");
         std::vector<double> t(rec.samples.size());
         for (std::size_t i = 0; i < t.size(); ++i) t[i] = rec.samples[i].t_s;
-        QuaternionCsvWriter writer(out.file(), algorithm_ == "all");
-        for (const Job& j : jobs) writer.rows(t, j.result, j.info->name);
+        QuaternionCsvWriter writer(out.file(), algorithm_ == "all", diagnostics_);
+        for (const Job& j : jobs) writer.rows(t, j.result, j.info->name, j.mag_rejected);
         writer.finish();
         out.commit();
     } catch (const std::exception& e) {
@@ -196,6 +267,25 @@ int FuseCommand::run() {
         std::cerr << "reckon-gateway fuse: " << (what.rfind("--output", 0) == 0 ? "" : "--output " + output_ + ": ") << what
                   << "\n";
         return 1;
+    }
+
+    if (diagnostics_) {
+        // On stderr: stdout keeps the --score table as it always was.
+        for (const Job& j : jobs) {
+            const MagRejectionTracker& m = j.mag_totals;
+            char line[200];
+            if (!j.estimator->uses_magnetometer()) {
+                std::snprintf(line, sizeof line, "reckon-gateway fuse: %s: mag_rejected 0 (does not use the magnetometer)\n",
+                              std::string(j.info->name).c_str());
+            } else {
+                const double pct = m.mag_samples > 0 ? 100.0 * static_cast<double>(m.rejected_samples) / static_cast<double>(m.mag_samples) : 0.0;
+                std::snprintf(line, sizeof line,
+                              "reckon-gateway fuse: %s: mag_rejected %llu of %llu samples with a magnetometer reading (%.1f %%)\n",
+                              std::string(j.info->name).c_str(), static_cast<unsigned long long>(m.rejected_samples),
+                              static_cast<unsigned long long>(m.mag_samples), pct);
+            }
+            std::cerr << line;
+        }
     }
 
     if (score_) {

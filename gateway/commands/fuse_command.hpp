@@ -20,7 +20,7 @@ private:
     std::string algorithm_, input_, output_;
     std::vector<std::string> params_;
     double rate_hz_ = 0.0;
-    bool no_mag_ = false, score_ = false, list_ = false;
+    bool no_mag_ = false, score_ = false, list_ = false, diagnostics_ = false;
 };
 
 }  // namespace reckon::gateway

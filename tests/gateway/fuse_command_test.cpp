@@ -124,6 +124,159 @@ TEST_F(FuseCommandTest, UsageErrorsExitTwoAndNameTheFlag) {
     EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// turning_csv with a magnet beside the sensor from 8 s to 12 s: 60 uT along body x.
+std::string turning_csv_with_magnet() {
+    std::istringstream in(turning_csv(false));
+    std::ostringstream out;
+    std::string line;
+    std::getline(in, line);
+    out << line << "\n";
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        std::stringstream ss(line);
+        for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+        const double t = std::stod(cells[0]);
+        if (!cells[7].empty() && t >= 8.0 && t < 12.0) cells[7] = std::to_string(std::stod(cells[7]) + 60.0);
+        for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i];
+        out << "\n";
+    }
+    return out.str();
+}
+
+// Rows of a fuse --output as cells.
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+        std::vector<std::string> cells;
+        std::stringstream ss(line);
+        for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+        rows.push_back(cells);
+    }
+    return rows;
+}
+
+TEST_F(FuseCommandTest, DiagnosticsAddsTheMagRejectedColumnAfterTheOthers) {
+    const std::string in = write("in.csv", turning_csv_with_magnet());
+    const std::string plain = (dir.path() / "plain.csv").string(), diag = (dir.path() / "diag.csv").string();
+    const Outcome p = fuse({"--algorithm", "reckon", "--input", in, "--output", plain});
+    ASSERT_EQ(p.status, 0) << p.err;
+    EXPECT_EQ(p.err.find("mag_rejected"), std::string::npos) << "no summary without --diagnostics";
+    const Outcome d = fuse({"--algorithm", "reckon", "--input", in, "--output", diag, "--diagnostics"});
+    ASSERT_EQ(d.status, 0) << d.err;
+    const auto a = csv_rows(read_text_file(plain)), b = csv_rows(read_text_file(diag));
+    ASSERT_EQ(a.size(), 1001u);
+    ASSERT_EQ(b.size(), a.size());
+    EXPECT_EQ(read_text_file(plain).substr(0, 14), "t,qw,qx,qy,qz\n");
+    EXPECT_EQ(b[0], (std::vector<std::string>{"t", "qw", "qx", "qy", "qz", "mag_rejected"}));
+    std::size_t rejected = 0, rejected_with_magnet = 0, readings_with_magnet = 0;
+    for (std::size_t i = 1; i < a.size(); ++i) {
+        // Every existing column as it was, in its order; the new one last.
+        ASSERT_EQ(std::vector<std::string>(b[i].begin(), b[i].end() - 1), a[i]) << "row " << i;
+        const std::string& r = b[i].back();
+        ASSERT_TRUE(r == "0" || r == "1") << r;
+        const double t = std::stod(a[i][0]);
+        const bool reading = (i - 1) % 2 == 0;  // every other row has a magnetometer reading
+        if (!reading) {
+            EXPECT_EQ(r, "0") << "row " << i << ": no reading, nothing rejected";
+        }
+        if (r == "1") ++rejected;
+        if (t < 8.0 || t >= 12.5) {
+            EXPECT_EQ(r, "0") << "t " << t;
+        }
+        if (reading && t >= 8.5 && t < 12.0) {
+            ++readings_with_magnet;
+            rejected_with_magnet += r == "1";
+        }
+    }
+    EXPECT_EQ(rejected_with_magnet, readings_with_magnet);
+    // The summary on stderr, stdout left to --score.
+    EXPECT_NE(d.err.find("reckon: mag_rejected " + std::to_string(rejected) + " of 500 samples with a magnetometer reading"),
+              std::string::npos)
+        << d.err;
+    EXPECT_TRUE(d.out.empty()) << d.out;
+}
+
+TEST_F(FuseCommandTest, DiagnosticsWithAllAndScoreKeepsTheAlgorithmColumnFirst) {
+    const std::string in = write("in.csv", turning_csv(true));
+    const std::string out = (dir.path() / "q.csv").string();
+    const Outcome r = fuse({"--algorithm", "all", "--input", in, "--output", out, "--score", "--diagnostics"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto rows = csv_rows(read_text_file(out));
+    EXPECT_EQ(rows[0], (std::vector<std::string>{"t", "qw", "qx", "qy", "qz", "algorithm", "mag_rejected"}));
+    bool angular_rate_seen = false;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+        ASSERT_EQ(rows[i].size(), 7u);
+        if (rows[i][5] == "angular-rate") {
+            angular_rate_seen = true;
+            ASSERT_EQ(rows[i][6], "0") << "angular-rate never uses the magnetometer, so never rejects it";
+        }
+    }
+    EXPECT_TRUE(angular_rate_seen);
+    EXPECT_NE(r.err.find("angular-rate: mag_rejected 0 (does not use the magnetometer)"), std::string::npos) << r.err;
+    EXPECT_NE(r.out.find("total_deg"), std::string::npos);
+}
+
+// A level sensor at rest, rolled 30 deg, pitched -20 deg and facing 120 deg from east: neither
+// level nor north, the start the identity got 100+ degrees wrong.
+std::string tilted_rest_csv() {
+    std::ostringstream s;
+    s << "t,gx,gy,gz,ax,ay,az,mx,my,mz,qw_true,qx_true,qy_true,qz_true,eval\n";
+    const Eigen::Vector3d field(0.0, 29.453, -28.176);
+    const Eigen::Quaterniond q = from_euler_zyx({30.0 * 3.14159265358979 / 180.0, -20.0 * 3.14159265358979 / 180.0,
+                                                 120.0 * 3.14159265358979 / 180.0});
+    const Eigen::Vector3d a = q.conjugate() * Eigen::Vector3d(0.0, 0.0, 9.81), m = q.conjugate() * field;
+    s.precision(10);
+    for (int i = 0; i < 100; ++i) {
+        s << i * 0.01 << ",0,0,0," << a.x() << "," << a.y() << "," << a.z() << "," << m.x() << "," << m.y() << "," << m.z()
+          << "," << q.w() << "," << q.x() << "," << q.y() << "," << q.z() << ",1\n";
+    }
+    return s.str();
+}
+
+Eigen::Quaterniond first_output(const std::string& file) {
+    const auto rows = csv_rows(read_text_file(file));
+    return Eigen::Quaterniond(std::stod(rows.at(1).at(1)), std::stod(rows[1][2]), std::stod(rows[1][3]), std::stod(rows[1][4]));
+}
+
+TEST_F(FuseCommandTest, AngularRateStartsFromTheFirstSampleOrFromQ0) {
+    const std::string in = write("in.csv", tilted_rest_csv());
+    const std::string out = (dir.path() / "q.csv").string();
+    Outcome r = fuse({"--algorithm", "angular-rate", "--input", in, "--output", out, "--score"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const Eigen::Quaterniond truth = from_euler_zyx({30.0 * 3.14159265358979 / 180.0, -20.0 * 3.14159265358979 / 180.0,
+                                                     120.0 * 3.14159265358979 / 180.0});
+    EXPECT_LT(angular_distance_rad(first_output(out), truth) * 180.0 / 3.14159265358979, 1.0);
+
+    // q0 given, not normalised: honoured, normalised, with the algorithm's name too.
+    for (const std::string param : {"q0=2,0,0,2", "angular-rate.q0=2,0,0,2"}) {
+        r = fuse({"--algorithm", "angular-rate", "--param", param, "--input", in, "--output", out});
+        ASSERT_EQ(r.status, 0) << r.err;
+        const Eigen::Quaterniond q = first_output(out);
+        EXPECT_NEAR(q.w(), std::sqrt(0.5), 1e-8) << param;
+        EXPECT_NEAR(q.z(), std::sqrt(0.5), 1e-8) << param;
+        EXPECT_NEAR(q.x(), 0.0, 1e-12);
+        EXPECT_NEAR(q.y(), 0.0, 1e-12);
+    }
+    r = fuse({"--algorithm", "all", "--param", "angular-rate.q0=0,1,0,0", "--input", in, "--output", out});
+    ASSERT_EQ(r.status, 0) << r.err;
+}
+
+TEST_F(FuseCommandTest, BadQ0IsRefusedWithAClearError) {
+    const std::string in = write("in.csv", tilted_rest_csv());
+    const std::string out = (dir.path() / "q.csv").string();
+    for (const std::string bad : {"q0=0,0,0,0", "q0=1,0,0", "q0=1,0,0,0,0", "q0=1,0,0,nan", "q0=inf,0,0,0", "q0=a,b,c,d",
+                                  "q0=", "q0=1,0,,0", "q0=1e-300,0,0,0", "q0=1,0,0,0,", "q0=1 ,0,0,0"}) {
+        const Outcome r = fuse({"--algorithm", "angular-rate", "--param", bad, "--input", in, "--output", out});
+        EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+        EXPECT_NE(r.err.find("q0 must be four finite numbers w,x,y,z, not all zero"), std::string::npos) << bad << ": " << r.err;
+    }
+    const Outcome r = fuse({"--algorithm", "all", "--param", "q0=1,0,0,0", "--input", in, "--output", out});
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("ALGORITHM.q0"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 TEST_F(FuseCommandTest, MalformedCsvNamesLineAndColumnAndKeepsOldOutput) {
     const std::string out = write("q.csv", "previous good output\n");
     struct Case {
