@@ -9,6 +9,12 @@ namespace {
 
 constexpr std::uint64_t kU32Max = 0xFFFFFFFFu;
 
+// The status frame's flags byte (docs/wire-format.md).
+constexpr unsigned kStatusRecording = 1u;
+constexpr unsigned kStatusBattery = 2u;
+constexpr unsigned kStatusMag = 4u;            ///< the magnetometer block (one varint) follows the counters
+constexpr unsigned kStatusMagDisturbed = 8u;   ///< the newest reading was rejected (only with kStatusMag)
+
 /// Reads a varint of at most 32 bits into `out`; the error to return otherwise.
 std::error_code read_u32(VarReader& r, std::uint32_t& out) {
     const auto v = r.varint(5);
@@ -27,11 +33,13 @@ bool has_argument(CommandCode c) noexcept {
 std::vector<std::uint8_t> encode_status(const StatusReport& s) {
     if (s.battery_percent && *s.battery_percent > 100) throw std::invalid_argument("status: battery above 100 %");
     std::vector<std::uint8_t> out;
-    out.push_back(static_cast<std::uint8_t>((s.recording ? 1u : 0u) | (s.battery_percent ? 2u : 0u)));
+    out.push_back(static_cast<std::uint8_t>((s.recording ? kStatusRecording : 0u) | (s.battery_percent ? kStatusBattery : 0u) |
+                                            (s.mag ? kStatusMag : 0u) | (s.mag && s.mag->disturbed ? kStatusMagDisturbed : 0u)));
     if (s.battery_percent) out.push_back(*s.battery_percent);
     for (std::uint32_t v : {std::uint32_t{s.track_id}, s.sample_rate_hz, s.fix_interval_10ms, s.estimator_id, s.queue_depth,
                             s.imu_errors, s.radio_errors, s.storage_errors})
         put_varint(out, v);
+    if (s.mag) put_varint(out, s.mag->rejected_samples);
     return out;
 }
 
@@ -40,9 +48,11 @@ std::error_code decode_status(std::span<const std::uint8_t> payload, StatusRepor
     StatusReport s;
     const auto flags = r.u8();
     if (!flags) return WireError::too_short;
-    if (*flags & ~3u) return WireError::bad_value;
-    s.recording = (*flags & 1) != 0;
-    if (*flags & 2) {
+    if (*flags & ~(kStatusRecording | kStatusBattery | kStatusMag | kStatusMagDisturbed)) return WireError::bad_value;
+    // "Disturbed" without the magnetometer block says something about nothing.
+    if ((*flags & kStatusMagDisturbed) && !(*flags & kStatusMag)) return WireError::bad_value;
+    s.recording = (*flags & kStatusRecording) != 0;
+    if (*flags & kStatusBattery) {
         const auto b = r.u8();
         if (!b) return WireError::too_short;
         if (*b > 100) return WireError::bad_value;
@@ -55,6 +65,12 @@ std::error_code decode_status(std::span<const std::uint8_t> payload, StatusRepor
     for (std::uint32_t* f : {&s.sample_rate_hz, &s.fix_interval_10ms, &s.estimator_id, &s.queue_depth, &s.imu_errors,
                              &s.radio_errors, &s.storage_errors})
         if (auto e = read_u32(r, *f)) return e;
+    if (*flags & kStatusMag) {
+        MagStatus m;
+        m.disturbed = (*flags & kStatusMagDisturbed) != 0;
+        if (auto e = read_u32(r, m.rejected_samples)) return e;
+        s.mag = m;
+    }
     if (!r.at_end()) return WireError::too_long;
     out = s;
     return {};

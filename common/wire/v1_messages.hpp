@@ -11,6 +11,14 @@
 
 namespace reckon::wire::v1 {
 
+/// The magnetometer's state in a status report (issue 15): present when the node's estimator uses
+/// the magnetometer (common/fusion/mag_rejection.hpp defines both figures).
+struct MagStatus {
+    bool disturbed = false;                ///< the newest magnetometer reading was rejected
+    std::uint32_t rejected_samples = 0;    ///< readings rejected since the node started (saturates)
+    bool operator==(const MagStatus&) const = default;
+};
+
 struct StatusReport {
     std::optional<std::uint8_t> battery_percent;  ///< 0..100; empty when the node cannot measure it
     bool recording = false;
@@ -22,6 +30,9 @@ struct StatusReport {
     std::uint32_t imu_errors = 0;        ///< failed IMU reads since start
     std::uint32_t radio_errors = 0;      ///< failed transmissions since start
     std::uint32_t storage_errors = 0;    ///< failed log/queue writes since start
+    /// Empty: the node reports no magnetometer state (no magnetometer in its estimator, or a node
+    /// older than the field); the frame is then byte for byte the original layout.
+    std::optional<MagStatus> mag;
     bool operator==(const StatusReport&) const = default;
 };
 

@@ -49,7 +49,11 @@ nlohmann::json to_json(const wire::v1::StatusReport& s, std::int64_t received_ms
             {"queue_depth", s.queue_depth},
             {"imu_errors", s.imu_errors},
             {"radio_errors", s.radio_errors},
-            {"storage_errors", s.storage_errors}};
+            {"storage_errors", s.storage_errors},
+            // null: the node's report carries no magnetometer state (an older node, or an
+            // estimator without the magnetometer).
+            {"mag_disturbed", s.mag ? nlohmann::json(s.mag->disturbed) : nlohmann::json(nullptr)},
+            {"mag_rejected_samples", s.mag ? nlohmann::json(s.mag->rejected_samples) : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json to_json(const NodeRow& n, const std::optional<CommandBook::Entry>& command, const NodeStatus* status) {

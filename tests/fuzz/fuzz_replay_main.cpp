@@ -27,9 +27,11 @@ int main(int argc, char** argv) {
     StatusReport s;
     s.battery_percent = 50;
     s.queue_depth = 300;
+    StatusReport disturbed = s;
+    disturbed.mag = MagStatus{true, 123456};
     const reckon::wire::AesKey key{1};
     std::vector<std::vector<std::uint8_t>> seeds = {
-        encode_position_batch(b), encode_status(s), encode_command({3, CommandCode::set_fix_interval, 500}), encode_ack({3, AckResult::done}),
+        encode_position_batch(b), encode_status(s), encode_status(disturbed), encode_command({3, CommandCode::set_fix_interval, 500}), encode_ack({3, AckResult::done}),
         seal_frame(FrameType::position_batch, 1, 70000, encode_position_batch(b), key),
         seal_frame(FrameType::command, 2, 1, encode_command({1, CommandCode::stop_recording, 0}), key),
     };

@@ -263,6 +263,25 @@ TEST_F(RouterTest, NodesShowTheLatestStatusAndLink) {
     EXPECT_TRUE(st["battery_percent"].is_null());
     EXPECT_TRUE(st["estimator"].is_null());
     EXPECT_EQ(st["estimator_id"], 1000);
+    // No magnetometer block in the report (an older node): the magnetometer keys are null.
+    EXPECT_TRUE(st.contains("mag_disturbed") && st["mag_disturbed"].is_null()) << st;
+    EXPECT_TRUE(st.contains("mag_rejected_samples") && st["mag_rejected_samples"].is_null()) << st;
+}
+
+TEST_F(RouterTest, NodesShowTheMagnetometerStateOfTheLatestStatus) {
+    wire::v1::StatusReport s;
+    s.sample_rate_hz = 100;
+    s.fix_interval_10ms = 100;
+    s.mag = wire::v1::MagStatus{true, 4321};
+    status.on_status(1, s, 4000);
+    auto st = json_of(call(http::verb::get, "/api/nodes"))[0]["status"];
+    EXPECT_EQ(st["mag_disturbed"], true) << st;
+    EXPECT_EQ(st["mag_rejected_samples"], 4321);
+    s.mag = wire::v1::MagStatus{false, 4400};
+    status.on_status(1, s, 5000);
+    st = json_of(call(http::verb::get, "/api/nodes/1"))["status"];
+    EXPECT_EQ(st["mag_disturbed"], false) << st;
+    EXPECT_EQ(st["mag_rejected_samples"], 4400);
 }
 
 TEST_F(RouterTest, BadRequestsGetClearErrors) {

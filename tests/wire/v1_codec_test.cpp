@@ -116,6 +116,25 @@ TEST(WireV1Golden, StatusCommandAck) {
     EXPECT_EQ(sealed(FrameType::command_ack, 44, encode_ack({5, AckResult::done})), "24072c0005002fad325f");
 }
 
+// The magnetometer block (issue 15): a status without it is the original layout byte for byte (the
+// golden vector above did not change), so a new gateway reads an old node's frame; with it, flag
+// bit 2 (and bit 3 while disturbed) and one varint after the counters.
+TEST(WireV1Golden, StatusWithMagnetometerBlock) {
+    StatusReport s = status();
+    s.mag = MagStatus{true, 300};
+    EXPECT_EQ(to_hex(encode_status(s)), "0f57036464020c010000" "ac02");
+    s.mag = MagStatus{false, 0};
+    EXPECT_EQ(to_hex(encode_status(s)), "0757036464020c010000" "00");
+    EXPECT_EQ(sealed(FrameType::status, 43, encode_status(s)).size(), sealed(FrameType::status, 43, encode_status(status())).size() + 2);
+}
+
+TEST(WireV1RoundTrip, StatusFromAnOlderNodeHasNoMagnetometerBlock) {
+    StatusReport back;
+    ASSERT_FALSE(decode_status(from_hex("0357036464020c010000"), back));  // the original layout, as an old node sends it
+    EXPECT_FALSE(back.mag.has_value());
+    EXPECT_EQ(back, status());
+}
+
 TEST(WireV1Golden, MicBlock) {
     EXPECT_EQ(to_hex(mic_block_b0(Direction::uplink, 7, 0x00012345, 13)), "526b000700452301000000000000000d");
     EXPECT_EQ(to_hex(mic_block_b0(Direction::downlink, 0x1234, 0xAABBCCDD, 7)), "526b013412ddccbbaa00000000000007");
@@ -218,6 +237,11 @@ TEST(WireV1RoundTrip, Messages) {
     s.queue_depth = 70000;
     ASSERT_FALSE(decode_status(encode_status(s), back));
     EXPECT_EQ(back, s);
+    for (const MagStatus& m : {MagStatus{false, 0}, MagStatus{true, 1}, MagStatus{false, 0xFFFFFFFFu}}) {
+        s.mag = m;
+        ASSERT_FALSE(decode_status(encode_status(s), back));
+        EXPECT_EQ(back, s);
+    }
     for (const NodeCommand& c : {NodeCommand{1, CommandCode::start_recording, 0}, NodeCommand{2, CommandCode::stop_recording, 0},
                                  NodeCommand{300, CommandCode::set_fix_interval, 1000}, NodeCommand{4, CommandCode::set_estimator, 3}}) {
         NodeCommand got;
@@ -233,7 +257,12 @@ TEST(WireV1RoundTrip, RefusesBadMessageFields) {
     StatusReport s;
     NodeCommand c;
     CommandAck a;
-    EXPECT_EQ(decode_status(from_hex("04006400000000000000"), s), WireError::bad_value);  // unknown flag
+    EXPECT_EQ(decode_status(from_hex("10006400000000000000"), s), WireError::bad_value);  // unknown flag
+    EXPECT_EQ(decode_status(from_hex("080064000000000000"), s), WireError::bad_value);  // disturbed without the block
+    EXPECT_EQ(decode_status(from_hex("040064000000000000"), s), WireError::too_short);  // block flagged, count missing
+    EXPECT_EQ(decode_status(from_hex("040064000000000000ff"), s), WireError::too_short);  // count cut short
+    EXPECT_EQ(decode_status(from_hex("0400640000000000008080808010"), s), WireError::bad_value);  // count above 32 bits
+    EXPECT_EQ(decode_status(from_hex("0400640000000000000000"), s), WireError::too_long);  // bytes after the block
     EXPECT_EQ(decode_status(from_hex("0265"), s), WireError::bad_value);                 // battery 101 %
     EXPECT_EQ(decode_command(from_hex("0005"), c), WireError::bad_value);                // seq 0
     EXPECT_EQ(decode_command(from_hex("0105"), c), WireError::bad_value);                // command 5
