@@ -32,6 +32,7 @@ reckon::node::ImuSetup imu_setup(const NodeConfig& c) {
     s.rate_hz = c.rate_hz;
     s.seed = c.seed;
     s.use_magnetometer = c.use_mag;
+    if (!c.sim_mag_disturbance.empty()) s.mag_disturbance = reckon::node::parse_sim_mag_disturbance(c.sim_mag_disturbance);
     return s;
 }
 

@@ -6,6 +6,7 @@
 #include "common/sim/experiments.hpp"
 #include "common/sim/simulated_imu.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
@@ -15,6 +16,25 @@ bool mpu9250_rate_supported(double rate_hz) {
     if (!(rate_hz > 0.0)) return false;
     const double n = 1000.0 / rate_hz;
     return std::abs(n - std::round(n)) < 1e-9 && n >= 1.0 && n <= 256.0;
+}
+
+std::optional<SimMagDisturbance> parse_sim_mag_disturbance(std::string_view text) {
+    double v[3] = {0.0, 0.0, SimMagDisturbance{}.field_uT};
+    int n = 0;
+    const char* p = text.data();
+    const char* const end = text.data() + text.size();
+    while (n < 3) {
+        const auto [next, ec] = std::from_chars(p, end, v[n]);
+        if (ec != std::errc{} || !std::isfinite(v[n])) return std::nullopt;
+        ++n;
+        p = next;
+        if (p == end) break;
+        if (*p != ',') return std::nullopt;
+        ++p;
+    }
+    if (p != end || n < 2) return std::nullopt;
+    if (!(v[0] >= 0.0 && v[1] > v[0] && std::abs(v[2]) <= 4900.0)) return std::nullopt;
+    return SimMagDisturbance{v[0], v[1], v[2]};
 }
 
 namespace {
@@ -50,7 +70,19 @@ Mpu9250Source::Mpu9250Source(const ImuSetup& setup) {
             clock_ = std::make_unique<hw::SteadyClock>();
         }
         auto run = simulated_run(setup.imu.substr(kSimulatedImuPrefix.size()), setup.rate_hz, setup.seed);
-        emulator_ = std::make_unique<hw::Mpu9250Emulator>(*clock_, [run] { return run->next(); });
+        if (setup.mag_disturbance) {
+            // Time from the sample count: the simulator's own clock restarts on a closed course.
+            const SimMagDisturbance d = *setup.mag_disturbance;
+            const double rate_hz = setup.rate_hz;
+            emulator_ = std::make_unique<hw::Mpu9250Emulator>(*clock_, [run, d, rate_hz, n = std::uint64_t{0}]() mutable {
+                ImuSample s = run->next();
+                const double t_s = static_cast<double>(n++) / rate_hz;
+                if (s.mag_uT && t_s >= d.start_s && t_s < d.end_s) s.mag_uT->x() += d.field_uT;
+                return s;
+            });
+        } else {
+            emulator_ = std::make_unique<hw::Mpu9250Emulator>(*clock_, [run] { return run->next(); });
+        }
         // On a manual clock only the INT line moves time on (each wait advances to the next
         // sample); in real time polling is what a board without the INT wire does.
         if (setup.fast || setup.int_line >= 0) {

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -16,6 +17,20 @@ namespace reckon::node {
 
 /// The prefix of ImuSetup::imu that names an emulated MPU-9250 fed by the simulator.
 inline constexpr std::string_view kSimulatedImuPrefix = "sim:";
+
+/// A magnet held beside an emulated sensor for a while: from `start_s` to `end_s` of the run
+/// (seconds from its first sample), `field_uT` along the body x axis is added to every
+/// magnetometer reading. For tests and demonstrations of the disturbance handling (issue 15).
+struct SimMagDisturbance {
+    double start_s = 0.0;
+    double end_s = 0.0;
+    double field_uT = 100.0;
+    bool operator==(const SimMagDisturbance&) const = default;
+};
+
+/// "START_S,END_S[,FIELD_uT]" -> the window; std::nullopt unless 0 <= START_S < END_S (finite)
+/// and |FIELD_uT| <= 4900 (the AK8963's range).
+std::optional<SimMagDisturbance> parse_sim_mag_disturbance(std::string_view text);
 
 /// Which IMU, on which bus, at which rate.
 struct ImuSetup {
@@ -28,6 +43,8 @@ struct ImuSetup {
     double rate_hz = 20.0;      ///< must be 1 kHz / N
     std::uint64_t seed = 1;     ///< the simulated unit and its noise
     bool use_magnetometer = true;
+    /// Emulated only: a disturbance window in the simulated field (none by default).
+    std::optional<SimMagDisturbance> mag_disturbance;
     /// Emulated only: run on a manual clock, as fast as the CPU allows, instead of in real time
     /// (calibration and probe of the emulator).
     bool fast = false;

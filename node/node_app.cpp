@@ -233,6 +233,11 @@ void NodeApp::on_sample(const ImuSample& raw) {
     const double dt = last_t_s_ ? s.t_s - *last_t_s_ : 0.0;
     last_t_s_ = s.t_s;
     navigator_->update(s, dt);
+    if (const auto rejected = navigator_->mag_verdict()) {
+        ++mag_judged_samples_;
+        if (*rejected) ++mag_rejected_samples_;
+        mag_disturbed_ = *rejected;
+    }
     recorder_.write(raw);  // the log keeps what the sensor said, so it can be re-calibrated later
     ++samples_;
     if (samples_ % samples_per_fix_ == 0) make_fix();
@@ -304,6 +309,12 @@ wire::v1::StatusReport NodeApp::status_report() const {
     s.imu_errors = static_cast<std::uint32_t>(std::min<std::uint64_t>(sensor_errors_, 0xFFFFFFFFu));
     s.radio_errors = static_cast<std::uint32_t>(std::min<std::uint64_t>(link_ ? link_->stats().tx_errors : 0, 0xFFFFFFFFu));
     s.storage_errors = static_cast<std::uint32_t>(std::min<std::uint64_t>(storage_errors_, 0xFFFFFFFFu));
+    // Only a node whose estimator uses the magnetometer has a verdict to report; the others send
+    // the original layout (docs/wire-format.md).
+    if (navigator_->estimator().uses_magnetometer()) {
+        s.mag = wire::v1::MagStatus{mag_disturbed_,
+                                    static_cast<std::uint32_t>(std::min<std::uint64_t>(mag_rejected_samples_, 0xFFFFFFFFu))};
+    }
     return s;
 }
 
@@ -421,6 +432,7 @@ std::string NodeApp::set_estimator(std::uint32_t id) {
     // The new pipeline starts from rest at the origin: that is a new track.
     config_ = c;
     navigator_ = std::move(p);
+    mag_disturbed_ = false;  // the new pipeline has judged nothing yet; the counts go on
     estimator_id_ = id;
     last_t_s_.reset();
     const bool was_recording = recorder_.active();
@@ -482,6 +494,10 @@ nlohmann::json NodeApp::status() const {
         {"quaternion", {nav.q_body_to_enu.w(), nav.q_body_to_enu.x(), nav.q_body_to_enu.y(), nav.q_body_to_enu.z()}},
         {"yaw_deg", e.yaw_rad * 180.0 / std::numbers::pi},
         {"stationary", nav.stationary},
+        {"mag_used", navigator_->estimator().uses_magnetometer()},
+        {"mag_disturbed", mag_disturbed_},
+        {"mag_rejected_samples", mag_rejected_samples_},
+        {"mag_judged_samples", mag_judged_samples_},
         {"imu_device", imu_->describe()},
         {"imu_ok", last_sensor_error_.empty()},
         {"imu_errors", sensor_errors_},

@@ -99,6 +99,11 @@ private:
     std::uint64_t sensor_errors_ = 0;
     std::string last_sensor_error_;
     std::uint64_t samples_ = 0;
+    // The pipeline's magnetometer verdicts (NavPipeline::mag_verdict), for the status: readings
+    // judged, readings rejected, and whether the newest judged one was rejected.
+    std::uint64_t mag_judged_samples_ = 0;
+    std::uint64_t mag_rejected_samples_ = 0;
+    bool mag_disturbed_ = false;
     std::uint64_t samples_per_fix_ = 1;
     std::optional<double> last_t_s_;
     std::uint16_t track_id_ = 1;

@@ -46,7 +46,7 @@ NodeConfig parse_node_config(std::string_view text, const std::string& where, No
     const nlohmann::json j = parse_json_config(text, where);
     const JsonFields f(j, where);
     f.allow_only({"node_id", "air", "imu", "i2c", "gpiochip", "imu_int", "radio", "spi", "radio_reset", "radio_dio0",
-                  "http", "token", "rate_hz", "fix_rate_hz", "log_dir", "seed", "algorithm", "nav", "vehicle",
+                  "http", "token", "rate_hz", "fix_rate_hz", "log_dir", "seed", "sim_mag_disturbance", "algorithm", "nav", "vehicle",
                   "mounting", "calibration", "use_mag", "key", "state_dir", "region", "status_interval_s", "queue_limit",
                   "max_connections"},
                  kLoraKeys);
@@ -91,6 +91,7 @@ NodeConfig parse_node_config(std::string_view text, const std::string& where, No
         if (n < 1) throw ConfigError(where + ": key 'max_connections' must be at least 1");
         c.max_connections = static_cast<std::uint64_t>(n);
     }
+    if (f.has("sim_mag_disturbance")) c.sim_mag_disturbance = f.string("sim_mag_disturbance");
     if (f.has("seed")) {
         const long long s = f.integer("seed");
         if (s < 0) throw ConfigError(where + ": key 'seed' must be >= 0");
@@ -125,6 +126,15 @@ void validate(const NodeConfig& c) {
             std::string known;
             for (const auto& n : sim::all_experiment_names()) known += (known.empty() ? "" : ", ") + n;
             throw ConfigError("--imu (imu): unknown experiment '" + std::string(name) + "' (known: " + known + ")");
+        }
+    }
+    if (!c.sim_mag_disturbance.empty()) {
+        if (c.imu.rfind(sim_prefix, 0) != 0) {
+            throw ConfigError("--sim-mag-disturbance (sim_mag_disturbance) needs an emulated IMU (--imu sim:<experiment>)");
+        }
+        if (!parse_sim_mag_disturbance(c.sim_mag_disturbance)) {
+            throw ConfigError("--sim-mag-disturbance (sim_mag_disturbance) must be START_S,END_S[,FIELD_uT] with 0 <= START_S < END_S "
+                              "and |FIELD_uT| <= 4900, got '" + c.sim_mag_disturbance + "'");
         }
     }
     if (!mpu9250_rate_supported(c.rate_hz)) {

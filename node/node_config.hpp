@@ -33,6 +33,9 @@ struct NodeConfig {
     double fix_rate_hz = 1.0;          ///< position fixes sent per second
     std::filesystem::path log_dir = ".";  ///< where recordings are written
     std::uint64_t seed = 1;            ///< simulated IMU noise seed
+    /// Emulated IMU only: "START_S,END_S[,FIELD_uT]", a magnet beside the sensor for that window
+    /// (SimMagDisturbance); empty: none.
+    std::string sim_mag_disturbance;
     /// Orientation estimator (registry name); empty: the vehicle's default,
     /// default_estimator_for(vehicle, use_mag) (effective_algorithm).
     std::string algorithm;
@@ -58,7 +61,7 @@ inline constexpr std::size_t kMaxNodeConfigFileBytes = std::size_t{1} << 20;
 
 /// Reads a JSON config file (keys: node_id, air, imu, i2c, gpiochip, imu_int, radio, spi,
 /// radio_reset, radio_dio0, the LoRa keys of LoraSettings, http, token, rate_hz, fix_rate_hz,
-/// log_dir, seed, algorithm, nav, vehicle, mounting, calibration, use_mag, key, state_dir, region,
+/// log_dir, seed, sim_mag_disturbance, algorithm, nav, vehicle, mounting, calibration, use_mag, key, state_dir, region,
 /// status_interval_s, queue_limit, max_connections) over `base`. Throws ConfigError naming the file and key
 /// (parse_node_config), or the file when it cannot be read or holds more than
 /// kMaxNodeConfigFileBytes.

@@ -12,6 +12,9 @@ void add_imu_flags(CLI::App* cmd, RunFlags& f) {
     cmd->add_option("--imu-int", f.imu_int, "MPU INT line offset: data ready by interrupt instead of polling (config: imu_int)");
     cmd->add_option("--rate", f.rate_hz, "IMU sample rate in Hz, 1000/N from 20 to 1000 (config: rate_hz; default 20)");
     cmd->add_option("--seed", f.seed, "simulated IMU noise seed (config: seed; default 1)");
+    cmd->add_option("--sim-mag-disturbance", f.sim_mag_disturbance,
+                    "emulated IMU: START_S,END_S[,FIELD_uT] adds FIELD_uT (default 100) along body x to the simulated "
+                    "field from START_S to END_S of the run, a magnet beside the sensor (config: sim_mag_disturbance)");
 }
 
 void add_radio_flags(CLI::App* cmd, RunFlags& f) {
@@ -34,6 +37,7 @@ void merge_devices(const CLI::App& cmd, const RunFlags& f, NodeConfig& c) {
     if (cmd.count("--imu-int")) c.imu_int = f.imu_int;
     if (cmd.count("--rate")) c.rate_hz = f.rate_hz;
     if (cmd.count("--seed")) c.seed = f.seed;
+    if (cmd.count("--sim-mag-disturbance")) c.sim_mag_disturbance = f.sim_mag_disturbance;
     if (cmd.get_option_no_throw("--radio") == nullptr) return;
     if (cmd.count("--radio")) c.radio = f.radio;
     if (cmd.count("--spi")) c.spi = f.spi;

@@ -13,7 +13,7 @@ namespace reckon::node {
 struct RunFlags {
     std::string config, air, imu, http, token, log_dir, algorithm, nav, vehicle, mounting, calibration;
     std::string i2c, gpiochip, radio, spi;
-    std::string key, state_dir, region;
+    std::string key, state_dir, region, sim_mag_disturbance;
     double status_interval_s = 0;
     long long queue_limit = 0;
     long long max_connections = 0;
@@ -26,7 +26,7 @@ struct RunFlags {
     std::uint64_t seed = 0;
 };
 
-/// --imu, --i2c, --gpiochip, --imu-int, --rate, --seed.
+/// --imu, --i2c, --gpiochip, --imu-int, --rate, --seed, --sim-mag-disturbance.
 void add_imu_flags(CLI::App* cmd, RunFlags& f);
 /// --radio, --spi, --reset, --dio0 and the LoRa settings.
 void add_radio_flags(CLI::App* cmd, RunFlags& f);

@@ -29,6 +29,14 @@ public:
     virtual std::string_view name() const noexcept = 0;
     /// A retroactive correction of the moving segment that the last update ended, if any.
     virtual std::optional<SegmentCorrection> last_correction() const noexcept = 0;
+    /// The magnetometer verdict of the last update (issue 15's mag_rejected, as the pipeline
+    /// applies it): empty when that update fused no sample with a reading for an estimator that
+    /// uses the magnetometer; true when the reading was rejected (not used as a direction to
+    /// north: absent from the estimator's point of view, implausible, or judged disturbed by the
+    /// pipeline's MagAidGate or by the estimator itself), false when it was trusted. A pipeline
+    /// that withholds the magnetometer by design (strapdown in motion) judges the reading all
+    /// the same and says so; it is not "rejected" unless judged disturbed.
+    virtual std::optional<bool> mag_verdict() const noexcept = 0;
 };
 
 }  // namespace reckon

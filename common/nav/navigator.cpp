@@ -1,5 +1,6 @@
 #include "common/nav/navigator.hpp"
 
+#include "common/fusion/mag_rejection.hpp"
 #include "common/math/quaternion.hpp"
 #include "common/nav/gravity.hpp"
 #include "common/nav/gyro_bias_prior.hpp"
@@ -109,6 +110,7 @@ Eigen::Quaterniond Navigator::carry(const Eigen::Quaterniond& q, const Eigen::Ve
 
 const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
     correction_.reset();
+    mag_verdict_.reset();
     if (!raw.gyro_rads.allFinite() || !raw.acc_mps2.allFinite()) return state_;
     const double dt = (std::isfinite(dt_s) && dt_s > 0.0) ? dt_s : 0.0;
 
@@ -214,6 +216,9 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
         if (aid) {
             // The gate judges the magnetometer reading and keeps a disturbed one from the estimator.
             mag_gate_.aid(*estimator_, oldest.sample, oldest.dt_s);
+            if (oldest.sample.mag_uT && estimator_->uses_magnetometer()) {
+                mag_verdict_ = mag_gate_.last_rejected() || reckon::mag_rejected(*estimator_, oldest.sample);
+            }
             q_base_ = estimator_->orientation();
             if (params_.average_rest_attitude && state_.stationary) {
                 // At rest nothing turns: the mean of the aided attitudes is the rest's attitude,
@@ -230,6 +235,7 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
             gyro_only.acc_mps2.setZero();  // an estimator ignores a zero vector: gyro propagation only
             gyro_only.mag_uT.reset();
             mag_gate_.coast(*estimator_, gyro_only, oldest.sample.mag_uT, oldest.dt_s);
+            if (oldest.sample.mag_uT && estimator_->uses_magnetometer()) mag_verdict_ = mag_gate_.last_rejected();
             // Holding the tilt, the pipeline carries the attitude itself (a single-sample
             // estimator such as tilt has no memory: it would hold the last aided attitude, heading
             // included, for the whole segment).

@@ -137,6 +137,10 @@ public:
     std::string_view name() const noexcept override { return "strapdown"; }
     /// The correction made by the last update, if it ended a moving segment.
     std::optional<SegmentCorrection> last_correction() const noexcept override { return correction_; }
+    /// The gate's verdict on the sample the estimator took in the last update (aiding_delay_s
+    /// behind it), or at a rest-aided sample the estimator's own rejection of a reading the gate
+    /// passed (NavPipeline::mag_verdict).
+    std::optional<bool> mag_verdict() const noexcept override { return mag_verdict_; }
 
     double gravity_mps2() const noexcept { return gravity_mps2_; }
     const Eigen::Vector3d& gyro_bias_rads() const noexcept { return gyro_bias_rads_; }
@@ -152,6 +156,7 @@ private:
     std::unique_ptr<Estimator> estimator_;
     NavigatorParams params_;
     MagAidGate mag_gate_;
+    std::optional<bool> mag_verdict_;
     std::unique_ptr<StanceDetector> detector_;
     NavState state_{};
     Eigen::Vector3d prev_acc_enu_{0, 0, 0};

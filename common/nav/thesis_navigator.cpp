@@ -1,5 +1,6 @@
 #include "common/nav/thesis_navigator.hpp"
 
+#include "common/fusion/mag_rejection.hpp"
 #include "common/math/quaternion.hpp"
 #include "common/nav/gravity.hpp"
 
@@ -12,6 +13,7 @@ ThesisNavigator::ThesisNavigator(std::unique_ptr<Estimator> estimator, double sa
     : estimator_(std::move(estimator)), mounting_(mounting), detector_({}, sample_rate_hz) {}
 
 const NavState& ThesisNavigator::update(const ImuSample& raw, double dt_s) noexcept {
+    mag_verdict_.reset();
     if (!raw.gyro_rads.allFinite() || !raw.acc_mps2.allFinite()) return state_;
     ImuSample s = raw;
     s.gyro_rads = mounting_ * raw.gyro_rads;
@@ -20,6 +22,7 @@ const NavState& ThesisNavigator::update(const ImuSample& raw, double dt_s) noexc
     const double dt = (std::isfinite(dt_s) && dt_s > 0.0) ? dt_s : 0.0;
 
     estimator_->update(s, dt_s);
+    if (s.mag_uT && estimator_->uses_magnetometer()) mag_verdict_ = mag_rejected(*estimator_, s);
     state_.t_s = s.t_s;
     state_.q_body_to_enu = estimator_->orientation();
     state_.stationary = detector_.update(s, kThesisGravity_mps2) || !detector_.ready();

@@ -28,6 +28,7 @@ public:
     const Estimator& estimator() const noexcept override { return *estimator_; }
     std::string_view name() const noexcept override { return "thesis"; }
     std::optional<SegmentCorrection> last_correction() const noexcept override { return std::nullopt; }
+    std::optional<bool> mag_verdict() const noexcept override { return mag_verdict_; }
 
 private:
     std::unique_ptr<Estimator> estimator_;
@@ -36,6 +37,7 @@ private:
     NavState state_{};
     Eigen::Vector3d prev_acc_enu_{0, 0, 0};
     bool first_ = true;
+    std::optional<bool> mag_verdict_;  ///< mag_rejected() of the last update's sample, if it had a reading
 };
 
 }  // namespace reckon

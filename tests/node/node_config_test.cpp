@@ -1,4 +1,5 @@
 #include "common/config/config_error.hpp"
+#include "node/mpu9250_source.hpp"
 #include "node/node_config.hpp"
 
 #include <gtest/gtest.h>
@@ -120,6 +121,21 @@ TEST_F(NodeConfigTest, BadValuesNameTheirKey) {
     EXPECT_NE(error_of(R"({"use_mag": "no"})").find("'use_mag'"), std::string::npos);
     EXPECT_NE(error_of(R"({"algorithm": "famc", "use_mag": false})").find("needs the magnetometer"), std::string::npos);
     EXPECT_EQ(error_of("{}"), "");
+}
+
+TEST_F(NodeConfigTest, SimMagDisturbanceIsAWindowOfTheEmulatedField) {
+    const NodeConfig c = load_node_config(write(R"({"sim_mag_disturbance": "8,20,-150"})"), NodeConfig{});
+    EXPECT_EQ(c.sim_mag_disturbance, "8,20,-150");
+    EXPECT_NO_THROW(validate(c));
+    EXPECT_EQ(parse_sim_mag_disturbance("8,20,-150"), (SimMagDisturbance{8.0, 20.0, -150.0}));
+    EXPECT_EQ(parse_sim_mag_disturbance("0,2.5"), (SimMagDisturbance{0.0, 2.5, 100.0}));
+    for (const char* bad : {"", "8", "8,", "20,8", "8,8", "-1,5", "8,20,5000", "8,20,1,2", "8,nan", "a,b", "8 ,20", "8,20,"}) {
+        EXPECT_FALSE(parse_sim_mag_disturbance(bad).has_value()) << bad;
+    }
+    EXPECT_NE(error_of(R"({"sim_mag_disturbance": "20,8"})").find("--sim-mag-disturbance (sim_mag_disturbance)"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"imu": "mpu9250", "sim_mag_disturbance": "8,20"})").find("needs an emulated IMU"),
+              std::string::npos);
 }
 
 TEST_F(NodeConfigTest, DefaultsToTheBestNavigationEstimatorAndTheStrapdownPipeline) {
