@@ -343,8 +343,25 @@ function updatePanel(node) {
   q('.queue-text').textContent = !st ? '–' : st.queue_depth === 0 ? 'empty' : `${st.queue_depth.toLocaleString('en')} fixes waiting`;
   q('.settings-text').textContent = !st ? '–'
     : `${st.estimator ?? `estimator #${st.estimator_id}`}, every ${+st.fix_interval_s.toFixed(2)} s`;
+  updateMagnetometer(node, st);
   updateLink(node);
   updateLastSeen(node);
+}
+
+/**
+ * "magnetic disturbance" while the node's newest status says its newest magnetometer reading was
+ * rejected (mag_disturbed true), and not otherwise; null keys: the node does not report it (an
+ * older node, or an estimator without the magnetometer).
+ */
+function updateMagnetometer(node, st) {
+  const disturbed = st?.mag_disturbed === true;
+  node.li.querySelector('.mag-alert').hidden = !disturbed;
+  const el = node.li.querySelector('.mag-text');
+  el.dataset.disturbed = String(disturbed);
+  if (!st) { el.textContent = '–'; return; }
+  if (st.mag_disturbed == null) { el.textContent = 'not reported'; return; }
+  const n = Number(st.mag_rejected_samples) || 0;
+  el.textContent = `${disturbed ? 'disturbed' : 'trusted'}, ${n.toLocaleString('en')} rejected`;
 }
 
 /** "start" and "stop" as the record buttons name them; the settings with their value. */

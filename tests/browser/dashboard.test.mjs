@@ -133,7 +133,7 @@ before(async () => {
     // The nodes' keys, provisioned as an operator does: one keygen per node, the gateway trusting the directory.
     const keys = path.join(tmp, 'keys');
     await mkdir(keys);
-    for (const id of [1, 2]) {
+    for (const id of [1, 2, 3]) {   // node 3 is started by the magnetic disturbance test
       execFileSync(gatewayBin, ['keygen', '--node-id', String(id), '--output', path.join(keys, `node-${id}.json`)]);
     }
     const gw = startProcess('gateway', gatewayBin, ['serve', '--http', '127.0.0.1:0', '--air', '127.0.0.1:0',
@@ -281,6 +281,42 @@ step('Stop recording on node 1 is acked', async () => {
     .catch(async () => {
       throw new Error(`stop not acked within 10 s: "${await text('.command-state[data-node-id="1"]')}"`);
     });
+});
+
+// Node 3's emulated field has a magnet beside the sensor from 10 s to 22 s of its run
+// (--sim-mag-disturbance): the flag must appear on its panel while that lasts, and not before
+// or after, and never on node 1.
+step('"magnetic disturbance" shows on a node while its field is disturbed, and only then', async () => {
+  const nodeBin = await requireExecutable('RECKON_NODE_BIN');
+  const logDir = path.join(tmp, 'node3');
+  await mkdir(logDir);
+  const started = Date.now();
+  startProcess('node 3', nodeBin, ['run', '--air', `127.0.0.1:${airPort}`, '--imu', 'sim:square-4',
+    '--node-id', '3', '--http', '127.0.0.1:0', '--fix-rate', '2', '--log-dir', logDir, '--seed', '3',
+    '--key', path.join(tmp, 'keys', 'node-3.json'), '--region', 'none', '--status-interval', '1',
+    '--sim-mag-disturbance', '10,22']);
+  const alert = '.node[data-node-id="3"] .mag-alert';
+  const magText = '.node[data-node-id="3"] .mag-text';
+  // Before the magnet: the status says the field is trusted, no alert.
+  await page.waitForFunction((sel) => /^trusted, 0 rejected$/.test(document.querySelector(sel)?.textContent ?? ''),
+    magText, { timeout: 9000 }).catch(async () => {
+    throw new Error(`node 3 never reported a trusted field before the magnet: "${await text(magText).catch(() => '?')}"`);
+  });
+  assert.equal(await page.locator(alert).isVisible(), false, 'alert shown before the disturbance');
+  assert.ok(Date.now() - started < 10000, 'the trusted state was seen too late to be before the magnet');
+  // During it: shown.
+  await page.locator(alert).waitFor({ state: 'visible', timeout: 20000 }).catch(async () => {
+    throw new Error(`no "magnetic disturbance" while the field is disturbed: "${await text(magText).catch(() => '?')}"`);
+  });
+  assert.equal(await text(alert), 'magnetic disturbance');
+  assert.match(await text(magText), /^disturbed, [\d,]+ rejected$/);
+  assert.equal(await page.locator('.node[data-node-id="1"] .mag-alert').isVisible(), false, 'node 1 flagged too');
+  await page.screenshot({ path: path.join(tmp, 'dashboard-mag.png') });
+  // After it: gone, the count kept.
+  await page.locator(alert).waitFor({ state: 'hidden', timeout: 25000 }).catch(async () => {
+    throw new Error(`"magnetic disturbance" still shown after the magnet went: "${await text(magText).catch(() => '?')}"`);
+  });
+  assert.match(await text(magText), /^trusted, [1-9][\d,]* rejected$/);
 });
 
 step('on a phone-width screen the panel is below the map', async () => {
