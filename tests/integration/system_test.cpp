@@ -406,6 +406,48 @@ std::size_t count_lines(const fs::path& p) {
     return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
 }
 
+// --- Magnetic disturbance: the node's verdict reaches /api/nodes through the status frame -----
+
+// The emulated node's field has a magnet beside the sensor from 8 s to 20 s of its run
+// (--sim-mag-disturbance). Its status (every 2 s) says so while it lasts, and not before or
+// after; the count of rejected readings grows only then.
+TEST_F(SystemTest, MagneticDisturbanceOfTheNodeShowsInApiNodesWhileItLasts) {
+    const auto gw = start_gateway();
+    const auto node = start_node(1, gw.air, {"--region", "none", "--sim-mag-disturbance", "8,20"});
+    const auto mag_of = [&](const json& nodes) {
+        const json n = find_node(nodes, 1);
+        return n.is_object() && n.at("status").is_object() ? n.at("status") : json(nullptr);
+    };
+    json st, nodes;
+    // Before the window: reported, not disturbed.
+    ASSERT_TRUE(eventually([&] { return (st = mag_of(nodes = get_json(gw.http, "/api/nodes"))).is_object(); }, kSettleTimeout))
+        << nodes.dump();
+    ASSERT_TRUE(st.at("mag_disturbed").is_boolean()) << st.dump();
+    EXPECT_FALSE(st.at("mag_disturbed").get<bool>()) << "disturbed before the magnet came: " << st.dump();
+    const auto rejected_before = st.at("mag_rejected_samples").get<std::int64_t>();
+    EXPECT_EQ(rejected_before, 0) << st.dump();
+    // During it: disturbed, on the gateway and on the node itself.
+    ASSERT_TRUE(eventually([&] {
+        st = mag_of(get_json(gw.http, "/api/nodes"));
+        return st.is_object() && st.at("mag_disturbed") == true;
+    }, 20s)) << st.dump();
+    EXPECT_GT(st.at("mag_rejected_samples").get<std::int64_t>(), 0) << st.dump();
+    const json local = get_json(node.http, "/api/status");
+    EXPECT_TRUE(local.at("mag_used").get<bool>()) << local.dump();
+    EXPECT_GT(local.at("mag_rejected_samples").get<std::int64_t>(), 0) << local.dump();
+    // After it: trusted again; the count stays.
+    ASSERT_TRUE(eventually([&] {
+        st = mag_of(get_json(gw.http, "/api/nodes"));
+        return st.is_object() && st.at("mag_disturbed") == false;
+    }, 25s)) << st.dump();
+    const auto rejected_after = st.at("mag_rejected_samples").get<std::int64_t>();
+    EXPECT_GT(rejected_after, 0);
+    std::this_thread::sleep_for(5s);
+    st = mag_of(get_json(gw.http, "/api/nodes"));
+    EXPECT_EQ(st.at("mag_disturbed"), false) << st.dump();
+    EXPECT_EQ(st.at("mag_rejected_samples").get<std::int64_t>(), rejected_after) << "readings rejected after the magnet went";
+}
+
 TEST_F(SystemTest, RecordCommandTravelsToNodeAndBack) {
     const auto gw = start_gateway();
     const auto node = start_node(1, gw.air);
