@@ -124,7 +124,9 @@ TEST_F(FuseCommandTest, UsageErrorsExitTwoAndNameTheFlag) {
     EXPECT_FALSE(std::filesystem::exists(out));
 }
 
-// turning_csv with a magnet beside the sensor from 8 s to 12 s: 60 uT along body x.
+// turning_csv with a magnet beside the sensor from 12 s to 16 s: 60 uT along body x. (reckon
+// learns its first reference field over 5 s of readings; with a reading on every other row its
+// detector counts the rows' 0.02 s, so the reference exists from 10 s on.)
 std::string turning_csv_with_magnet() {
     std::istringstream in(turning_csv(false));
     std::ostringstream out;
@@ -136,7 +138,7 @@ std::string turning_csv_with_magnet() {
         std::stringstream ss(line);
         for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
         const double t = std::stod(cells[0]);
-        if (!cells[7].empty() && t >= 8.0 && t < 12.0) cells[7] = std::to_string(std::stod(cells[7]) + 60.0);
+        if (!cells[7].empty() && t >= 12.0 && t < 16.0) cells[7] = std::to_string(std::stod(cells[7]) + 60.0);
         for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i];
         out << "\n";
     }
@@ -181,10 +183,10 @@ TEST_F(FuseCommandTest, DiagnosticsAddsTheMagRejectedColumnAfterTheOthers) {
             EXPECT_EQ(r, "0") << "row " << i << ": no reading, nothing rejected";
         }
         if (r == "1") ++rejected;
-        if (t < 8.0 || t >= 12.5) {
+        if (t < 12.0 || t >= 16.5) {
             EXPECT_EQ(r, "0") << "t " << t;
         }
-        if (reading && t >= 8.5 && t < 12.0) {
+        if (reading && t >= 12.5 && t < 16.0) {
             ++readings_with_magnet;
             rejected_with_magnet += r == "1";
         }
