@@ -247,5 +247,64 @@ TEST(NodeAppV1, RefusesToStartWithoutAUsableKey) {
     EXPECT_FALSE(std::filesystem::exists(dir / "reckon-node-7.state")) << "nothing written before the key is good";
 }
 
+// Issue 15: the node's magnetometer verdicts reach its /api/status and its status frames. A
+// magnet beside the emulated sensor from 3 s to 5 s (after the strapdown gate has learnt the
+// field at the starting rest): a status says disturbed while it lasts, and the count grows; a
+// node without the magnetometer sends the original status layout (no block).
+TEST(NodeAppV1, StatusCarriesTheMagnetometerVerdictsAndNoBlockWithoutTheMagnetometer) {
+    for (const bool use_mag : {true, false}) {
+        const testing::TempDir dir(use_mag ? "reckon-node-mag" : "reckon-node-nomag");
+        TestGateway gw(testing::test_key(1), 6);
+        NodeConfig c;
+        c.key = testing::write_key_file(dir / "node-6.json", 6);
+        c.log_dir = dir / "logs";
+        c.http = {"127.0.0.1", 0};
+        c.air = {"127.0.0.1", gw.port()};
+        c.region = "none";
+        c.status_interval_s = 1.0;
+        c.rate_hz = 50.0;
+        c.use_mag = use_mag;
+        ImuSetup setup;
+        setup.imu = c.imu;
+        setup.rate_hz = c.rate_hz;
+        setup.mag_disturbance = SimMagDisturbance{3.0, 5.0, 100.0};
+        boost::asio::io_context io;
+        NodeApp app(io, c, std::make_unique<Mpu9250Source>(setup));
+        app.start();
+        if (!use_mag) {
+            ASSERT_TRUE(run_until(io, [&] { return gw.with([](TestGateway& g) { return g.statuses >= 2; }); }, 4000ms));
+            gw.with([](TestGateway& g) {
+                EXPECT_FALSE(g.last_status->mag.has_value()) << "a node without the magnetometer sends no block";
+                return 0;
+            });
+            EXPECT_FALSE(app.status().at("mag_used").get<bool>());
+            EXPECT_EQ(app.status().at("mag_rejected_samples").get<int>(), 0);
+            app.stop();
+            continue;
+        }
+        bool seen_disturbed = false;
+        ASSERT_TRUE(run_until(io, [&] {
+            return gw.with([&](TestGateway& g) {
+                if (g.last_status && g.last_status->mag && g.last_status->mag->disturbed) seen_disturbed = true;
+                return seen_disturbed;
+            });
+        }, 6000ms)) << app.status().dump();
+        const nlohmann::json during = app.status();
+        EXPECT_TRUE(during.at("mag_used").get<bool>());
+        EXPECT_GT(during.at("mag_rejected_samples").get<int>(), 0) << during.dump();
+        EXPECT_GT(during.at("mag_judged_samples").get<int>(), during.at("mag_rejected_samples").get<int>()) << during.dump();
+        // After the window: a status with the field trusted again, the count kept.
+        ASSERT_TRUE(run_until(io, [&] {
+            return gw.with([&](TestGateway& g) { return g.last_status && g.last_status->mag && !g.last_status->mag->disturbed; });
+        }, 5000ms)) << app.status().dump();
+        gw.with([](TestGateway& g) {
+            EXPECT_GT(g.last_status->mag->rejected_samples, 0u);
+            return 0;
+        });
+        EXPECT_FALSE(app.status().at("mag_disturbed").get<bool>());
+        app.stop();
+    }
+}
+
 }  // namespace
 }  // namespace reckon::node
