@@ -14,7 +14,11 @@ if(RECKON_LIBFUZZER AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_executable(wire_decoder_fuzz wire_decoder_fuzz.cpp ${RECKON_FUZZ_WIRE_SOURCES})
   target_compile_options(wire_decoder_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
   target_link_options(wire_decoder_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  set(RECKON_FUZZ_COMMAND wire_decoder_fuzz -runs=20000 -seed=1)
+  # Seeds (corpus/wire_decoder/: status payloads with and without the magnetometer block, valid
+  # and broken, and a sealed frame), read without writing new inputs into the source tree.
+  file(GLOB RECKON_WIRE_SEEDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/wire_decoder/*)
+  list(JOIN RECKON_WIRE_SEEDS "," RECKON_WIRE_SEED_LIST)
+  set(RECKON_FUZZ_COMMAND wire_decoder_fuzz -runs=20000 -seed=1 -seed_inputs=${RECKON_WIRE_SEED_LIST})
 else()
   add_executable(wire_decoder_fuzz wire_decoder_fuzz.cpp fuzz_replay_main.cpp ${RECKON_FUZZ_WIRE_SOURCES})
   set(RECKON_FUZZ_COMMAND wire_decoder_fuzz 20000)
