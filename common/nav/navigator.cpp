@@ -107,6 +107,14 @@ Eigen::Quaterniond Navigator::carry(const Eigen::Quaterniond& q, const Eigen::Ve
     return (dq * q).normalized();
 }
 
+Eigen::Quaterniond Navigator::test_attitude(const Eigen::Quaterniond& q) const noexcept {
+    if (!params_.hold_tilt_in_motion || rest_up_vehicle_.isZero()) return q;
+    // The rotation (in the vehicle frame) taking the rest's measured up onto the estimator's: q
+    // composed with it has the measured up and the estimator's heading.
+    const Eigen::Vector3d up_estimated = q.conjugate() * Eigen::Vector3d::UnitZ();
+    return (q * Eigen::Quaterniond::FromTwoVectors(rest_up_vehicle_, up_estimated)).normalized();
+}
+
 const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
     correction_.reset();
     if (!raw.gyro_rads.allFinite() || !raw.acc_mps2.allFinite()) return state_;
@@ -172,9 +180,12 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
     still_for_s_ = detector_still ? still_for_s_ + dt : 0.0;
     // The push test uses the attitude of the previous sample: the estimator has not seen this
     // one yet, and one sample of gyro motion changes the result by far less than the margin.
-    const double push_mps2 = linear_acceleration_enu(state_.q_body_to_enu, s.acc_mps2, g_for_test).norm();
-    const bool plausible_stop = state_.vel_mps.norm() <= params_.max_speed_at_stop_mps &&
-                                push_mps2 <= params_.max_linear_acc_at_stop_mps2;
+    // Holding the tilt (level ground), speed and push are judged with the tilt the last rest
+    // read, not the estimator's (test_attitude): a stop is then refused for the speed the body
+    // had, not for the speed a tilt error leaked into it.
+    const double push_mps2 = linear_acceleration_enu(test_attitude(state_.q_body_to_enu), s.acc_mps2, g_for_test).norm();
+    const double speed_mps = params_.hold_tilt_in_motion ? test_vel_mps_.norm() : state_.vel_mps.norm();
+    const bool plausible_stop = speed_mps <= params_.max_speed_at_stop_mps && push_mps2 <= params_.max_linear_acc_at_stop_mps2;
     const bool at_rest = detector_still && (plausible_stop || still_for_s_ >= params_.min_still_to_override_s);
     const bool warming_up = !detector_->ready();  // no verdict yet: the node starts at rest
     state_.stationary = at_rest || warming_up;
@@ -225,6 +236,10 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
                 ++rest_q_count_;
                 q_base_ = Eigen::Quaterniond(Eigen::Vector4d(rest_q_sum_.normalized()));
             }
+            if (params_.hold_tilt_in_motion && state_.stationary) {
+                rest_acc_sum_ += oldest.sample.acc_mps2;
+                rest_up_vehicle_ = rest_acc_sum_.normalized();
+            }
         } else {
             ImuSample gyro_only = oldest.sample;
             gyro_only.acc_mps2.setZero();  // an estimator ignores a zero vector: gyro propagation only
@@ -242,6 +257,7 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
             if (params_.hold_tilt_in_motion) mag_gate_.carry_from(q_base_);
             rest_q_sum_.setZero();
             rest_q_count_ = 0;
+            rest_acc_sum_.setZero();
         }
         delay_head_ = (delay_head_ + 1) % capacity;
         --delay_count_;
@@ -265,6 +281,8 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
     }
     const double g = gravity_mps2_ > 0.0 ? gravity_mps2_ : kStandardGravity_mps2;
     const Eigen::Vector3d acc_enu = linear_acceleration_enu(state_.q_body_to_enu, s.acc_mps2, g);
+    const Eigen::Vector3d test_acc_enu =
+        params_.hold_tilt_in_motion ? linear_acceleration_enu(test_attitude(state_.q_body_to_enu), s.acc_mps2, g) : acc_enu;
 
     // A smooth stop looks still to the window test before the board has quite stopped: the
     // segment stays open (integrated as in motion) until the rest has lasted `stop_settle_s`, so
@@ -285,6 +303,7 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
         // Zero-velocity update: the simplest form, a reset, which removes the velocity error
         // accumulated over the last moving segment before it can grow into position error.
         state_.vel_mps.setZero();
+        test_vel_mps_.setZero();
         segment_start_t_s_ = s.t_s;
         segment_open_ = false;
     } else if (onset && !recent_.empty()) {
@@ -337,7 +356,12 @@ const NavState& Navigator::update(const ImuSample& raw, double dt_s) noexcept {
         const Eigen::Vector3d v_prev = state_.vel_mps;
         state_.vel_mps = constrained(state_.vel_mps + 0.5 * (prev_acc_enu_ + acc_enu) * dt);
         state_.pos_m += 0.5 * (v_prev + state_.vel_mps) * dt;
+        test_vel_mps_ = constrained(test_vel_mps_ + 0.5 * (prev_test_acc_enu_ + test_acc_enu) * dt);
     }
+    // A motion onset's velocity comes from the samples it integrates again, with the attitude
+    // carried from before them: the test's starts from it (a tilt error leaks little in that time).
+    if (onset) test_vel_mps_ = state_.vel_mps;
+    prev_test_acc_enu_ = state_.stationary && !settling ? Eigen::Vector3d::Zero() : test_acc_enu;
     if (!state_.stationary) segment_open_ = true;
     if (!(onset && lookback_samples_ > 0)) {
         prev_acc_enu_ = state_.stationary && !settling ? Eigen::Vector3d::Zero() : acc_enu;

@@ -38,7 +38,9 @@ struct NavigatorParams {
     /// from rest. A body rolling at speed cannot be still a moment later without a deceleration
     /// the detector would see, so a stop is accepted only below this speed and this linear
     /// acceleration, or once the detector has said "still" for `min_still_to_override_s` (so that
-    /// velocity drift or an attitude error cannot lock stops out).
+    /// velocity drift or an attitude error cannot lock stops out). With hold_tilt_in_motion the
+    /// speed and push judged are computed with the tilt the accelerometer read at the last rest
+    /// instead of the estimator's (see Navigator::test_attitude).
     double max_speed_at_stop_mps = 0.5;
     /// Likewise, no stop while the gravity-compensated acceleration shows a push.
     double max_linear_acc_at_stop_mps2 = 0.3;
@@ -190,6 +192,14 @@ private:
     /// that may already be the push (the delay line and `s`), which are corrected again.
     void forget_unconfirmed_start(ImuSample& s) noexcept;
     Eigen::Quaterniond carry(const Eigen::Quaterniond& q, const Eigen::Vector3d& gyro_rads, double dt_s) const noexcept;
+    /// The attitude the stop's plausibility test computes speed and push with: with
+    /// hold_tilt_in_motion, `q` turned so that its up is the one the accelerometer read at the
+    /// last aided rest (its heading kept); else `q` itself. On level ground the vehicle's tilt is
+    /// the same at every rest, and a recursive estimator's tilt may be off there: after a turn in
+    /// place coasted on a gyro with 2 % cross-axis error it is 1.3 deg off, which a 1.4 s rest does
+    /// not take out (Madgwick), and held over the next leg that is 0.13 m/s^2 of false
+    /// acceleration, 1.5 m/s of false speed at the next stop, which the test would refuse.
+    Eigen::Quaterniond test_attitude(const Eigen::Quaterniond& q) const noexcept;
     struct Recent {
         Eigen::Vector3d acc_enu{0, 0, 0};  ///< gravity-compensated acceleration [m/s^2]
         double dt_s = 0.0;                 ///< the step that led to it [s]
@@ -208,6 +218,15 @@ private:
     Eigen::Quaterniond q_base_ = Eigen::Quaterniond::Identity();
     Eigen::Vector4d rest_q_sum_{0, 0, 0, 0};  ///< sum of the aided attitudes of the current rest
     std::size_t rest_q_count_ = 0;
+    /// hold_tilt_in_motion: the specific force summed over the aided samples of the current rest
+    /// (vehicle frame), and the direction of its mean, kept through the motion after it (zero
+    /// until a rest has been aided).
+    Eigen::Vector3d rest_acc_sum_{0, 0, 0};
+    Eigen::Vector3d rest_up_vehicle_{0, 0, 0};
+    /// hold_tilt_in_motion: the velocity integrated with test_attitude(), and its last
+    /// acceleration, for the stop's plausibility test.
+    Eigen::Vector3d test_vel_mps_{0, 0, 0};
+    Eigen::Vector3d prev_test_acc_enu_{0, 0, 0};
 };
 
 }  // namespace reckon

@@ -340,6 +340,81 @@ TEST(Navigator, LevelStartTakesTheStartingRestsHorizontalSpecificForceAsOffset) 
     EXPECT_GT(tilt_rad(slope), 0.14);
 }
 
+// A board on level ground: a rest, a quarter turn in place on a gyro whose yaw rate leaks
+// `cross_axis` into its roll axis (the MPU-9250 allows 2 %), a short rest (as at our simulator's
+// corners), then a leg: pushed at 1 m/s^2 for 2 s, cruising at 2 m/s for `cruise_s`, braked at
+// 1 m/s^2 for 2 s, and a rest. The specific force is the true one (the board stays level), with
+// the kick's vibration while pushed and braked (a steady push alone looks still to the detector);
+// the cruise is perfectly smooth.
+struct BoardLegResult {
+    double stop_s = 0.0;              ///< when the board truly stops at the end of the leg
+    double first_stationary_s = -1.0;  ///< the first sample called at rest after the leg began
+    int moving_called_still = 0;      ///< samples of the leg (its first window aside) called at rest
+};
+
+BoardLegResult run_board_leg(const std::string& estimator, double cross_axis, double cruise_s) {
+    constexpr double kRate_hz = 20.0;
+    constexpr double kDt_s = 1.0 / kRate_hz;
+    constexpr double kRest_s = 3.0, kTurn_s = 2.0, kCornerRest_s = 1.4, kPush_s = 2.0, kPush_mps2 = 1.0;
+    const double turn_rads = (std::numbers::pi / 2.0) / kTurn_s;
+    const double leg_start_s = kRest_s + kTurn_s + kCornerRest_s;
+    BoardLegResult r;
+    r.stop_s = leg_start_s + 2.0 * kPush_s + cruise_s;
+    const Eigen::Vector3d field_enu(0.0, 20.0, -40.0);
+    Navigator nav(make_estimator(estimator), strapdown_params(Vehicle::board, kRate_hz));
+    std::mt19937_64 rng(25);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    const auto noise = [&](double sigma) { return Eigen::Vector3d(sigma * unit(rng), sigma * unit(rng), sigma * unit(rng)); };
+    for (int k = 0; k * kDt_s <= r.stop_s + 3.0; ++k) {
+        const double t = k * kDt_s;
+        const double turned_s = std::clamp(t - kRest_s, 0.0, kTurn_s);
+        const bool turning = t >= kRest_s && t < kRest_s + kTurn_s;
+        const double u = t - leg_start_s;
+        double forward_mps2 = 0.0;
+        if (u >= 0.0 && u < kPush_s) forward_mps2 = kPush_mps2;
+        else if (u >= kPush_s + cruise_s && u < 2.0 * kPush_s + cruise_s) forward_mps2 = -kPush_mps2;
+        const Eigen::Quaterniond heading(Eigen::AngleAxisd(turn_rads * turned_s, Eigen::Vector3d::UnitZ()));
+        ImuSample s;
+        s.t_s = t;
+        const double yaw_rate = turning ? turn_rads : 0.0;
+        s.gyro_rads = Eigen::Vector3d(cross_axis * yaw_rate, 0.0, yaw_rate) + noise(0.002);
+        s.acc_mps2 = Eigen::Vector3d(forward_mps2, 0.0, kStandardGravity_mps2) + noise(forward_mps2 != 0.0 ? 0.5 : 0.01);
+        s.mag_uT = heading.conjugate() * field_enu;
+        const NavState& st = nav.update(s, k ? kDt_s : 0.0);
+        if (u >= 0.0 && st.stationary && r.first_stationary_s < 0.0) r.first_stationary_s = t;
+        if (u >= 0.4 && t < r.stop_s && st.stationary) ++r.moving_called_still;
+    }
+    return r;
+}
+
+TEST(Navigator, BoardStopIsAcceptedAtOnceWhenTheEstimatorsTiltIsOff) {
+    // Madgwick coasts the turn in place on the gyro (1.8 deg of false roll from 2 % cross-axis)
+    // and the 1.4 s corner rest takes out only part of it; the board holds that tilt over the
+    // leg, 0.1-0.2 m/s^2 of false acceleration, about 1 m/s of false speed at the stop. The
+    // accelerometer read level at the corner rest: judged with that tilt, the stop is plausible
+    // as soon as the detector sees it (it used to wait for min_still_to_override_s).
+    for (const char* estimator : {"madgwick", "tilt"}) {
+        const BoardLegResult r = run_board_leg(estimator, 0.02, 0.0);
+        ASSERT_GT(r.first_stationary_s, 0.0) << estimator;
+        EXPECT_GE(r.first_stationary_s, r.stop_s) << estimator;
+        EXPECT_LT(r.first_stationary_s - r.stop_s, 0.6) << estimator << ": a detector window and a little, not the override";
+        EXPECT_EQ(r.moving_called_still, 0) << estimator;
+    }
+}
+
+TEST(Navigator, BoardCruiseThatLooksStillIsNoStopEvenWhenTheEstimatorsTiltIsOff) {
+    // What the plausibility test is for: at a steady 2 m/s the specific force is gravity alone and
+    // the detector says still; for min_still_to_override_s the speed must keep it from being a
+    // stop, whatever the estimator's tilt (the test's own tilt is the corner rest's).
+    for (const char* estimator : {"madgwick", "tilt"}) {
+        for (const double cross_axis : {0.0, 0.02, -0.02}) {
+            const BoardLegResult r = run_board_leg(estimator, cross_axis, 1.2);
+            EXPECT_EQ(r.moving_called_still, 0) << estimator << " cross-axis " << cross_axis;
+            EXPECT_GE(r.first_stationary_s, r.stop_s) << estimator << " cross-axis " << cross_axis;
+        }
+    }
+}
+
 TEST(Navigator, OnlyTheBoardProfileAssumesALevelStart) {
     EXPECT_GT(strapdown_params(Vehicle::board, 20.0).level_start_max_tilt_rad, 0.0);
     EXPECT_EQ(strapdown_params(Vehicle::foot, 20.0).level_start_max_tilt_rad, 0.0);
