@@ -14,8 +14,33 @@ bool finite_row(const ErrorRow& r) {
            std::isfinite(r.turn_pct) && std::isfinite(r.final_m) && std::isfinite(r.final_pct);
 }
 
-/// A row that can be ranked on its own measures: finite, its corners the course's.
-bool comparable(const ErrorRow& r) { return finite_row(r) && r.corners_match; }
+/// NaN when either is NaN (std::max would drop it), else the larger.
+double max_keeping_nan(double a, double b) {
+    return std::isnan(a) || std::isnan(b) ? std::numeric_limits<double>::quiet_NaN() : std::max(a, b);
+}
+
+/// How many of the row's experiments missed the course's corners (one experiment: 0 or 1).
+std::size_t mismatched_experiments(const ErrorRow& r) {
+    return std::max<std::size_t>(r.corner_mismatches, r.corners_match ? 0 : 1);
+}
+
+/// A row that can be ranked on its own measures: finite, its corners the course's (a mean row:
+/// in at least one of its experiments).
+bool comparable(const ErrorRow& r) {
+    return finite_row(r) && mismatched_experiments(r) < std::max<std::size_t>(r.experiments, 1);
+}
+
+/// What a comparable row is ranked by for measure `m` (displacement % or turn %): the measure
+/// itself, or for a mean row with mismatched experiments the mean with those counting what they
+/// got wrong (ranked_displacement_pct, ranked_turn_pct; a row built without them: the larger of
+/// the measure and the final %).
+double ranking_measure(const ErrorRow& r, double ErrorRow::*m) {
+    if (mismatched_experiments(r) == 0) return r.*m;
+    const double ranked = m == &ErrorRow::displacement_pct ? r.ranked_displacement_pct
+                          : m == &ErrorRow::turn_pct       ? r.ranked_turn_pct
+                                                           : ErrorRow::kNone;
+    return std::isnan(ranked) ? max_keeping_nan(r.*m, r.final_pct) : ranked;
+}
 
 /// Orders comparable rows first by (a, b, name), then the others by (final %, leg %, name): a
 /// track that missed corners is ranked by what it got wrong, not by the few corners it found.
@@ -23,16 +48,16 @@ bool comparable(const ErrorRow& r) { return finite_row(r) && r.corners_match; }
 bool before(const ErrorRow& x, const ErrorRow& y, double ErrorRow::*a, double ErrorRow::*b) {
     const bool cx = comparable(x), cy = comparable(y);
     if (cx != cy) return cx;
-    if (!cx) a = &ErrorRow::final_pct, b = &ErrorRow::leg_error_pct;
     auto key = [](double v) { return std::isnan(v) ? std::numeric_limits<double>::infinity() : v; };
-    if (key(x.*a) != key(y.*a)) return key(x.*a) < key(y.*a);
-    if (key(x.*b) != key(y.*b)) return key(x.*b) < key(y.*b);
+    double xa = 0.0, ya = 0.0, xb = 0.0, yb = 0.0;
+    if (cx) {
+        xa = ranking_measure(x, a), ya = ranking_measure(y, a), xb = ranking_measure(x, b), yb = ranking_measure(y, b);
+    } else {
+        xa = x.final_pct, ya = y.final_pct, xb = x.leg_error_pct, yb = y.leg_error_pct;
+    }
+    if (key(xa) != key(ya)) return key(xa) < key(ya);
+    if (key(xb) != key(yb)) return key(xb) < key(yb);
     return x.algorithm < y.algorithm;
-}
-
-/// NaN when either is NaN (std::max would drop it), else the larger.
-double max_keeping_nan(double a, double b) {
-    return std::isnan(a) || std::isnan(b) ? std::numeric_limits<double>::quiet_NaN() : std::max(a, b);
 }
 
 /// Running mean of the finite values given (NaN when none was).
@@ -120,6 +145,9 @@ std::vector<ErrorRow> mean_rows(const std::vector<std::vector<ErrorRow>>& per_ex
     std::vector<ErrorRow> means;
     std::map<std::string, std::size_t> index;
     std::vector<FiniteMean> leg, signed_leg, truth_m, truth_pct;
+    // Per algorithm, the sums of what each experiment is ranked by (ranked_displacement_pct,
+    // ranked_turn_pct): its own measure, or what it got wrong if its corners did not match.
+    std::vector<double> ranked_displacement, ranked_turn;
     for (const auto& rows : per_experiment) {
         for (const ErrorRow& r : rows) {
             auto [it, fresh] = index.try_emplace(r.algorithm, means.size());
@@ -135,6 +163,8 @@ std::vector<ErrorRow> mean_rows(const std::vector<std::vector<ErrorRow>>& per_ex
                 signed_leg.emplace_back();
                 truth_m.emplace_back();
                 truth_pct.emplace_back();
+                ranked_displacement.push_back(0.0);
+                ranked_turn.push_back(0.0);
             }
             const std::size_t k = it->second;
             ErrorRow& m = means[k];
@@ -147,6 +177,8 @@ std::vector<ErrorRow> mean_rows(const std::vector<std::vector<ErrorRow>>& per_ex
                 ++m.legs_unmatched;
             }
             if (!r.corners_match) ++m.corner_mismatches;
+            ranked_displacement[k] += r.corners_match ? r.displacement_pct : max_keeping_nan(r.displacement_pct, r.final_pct);
+            ranked_turn[k] += r.corners_match ? r.turn_pct : max_keeping_nan(r.turn_pct, r.final_pct);
             if (r.has_truth_final) {
                 m.has_truth_final = true;
                 truth_m[k].add(r.truth_final_m);
@@ -186,6 +218,8 @@ std::vector<ErrorRow> mean_rows(const std::vector<std::vector<ErrorRow>>& per_ex
         if (m.legs_unmatched == m.experiments) m.worst_leg_error_pct = ErrorRow::kNone;
         m.truth_final_m = truth_m[k].value();
         m.truth_final_pct = truth_pct[k].value();
+        m.ranked_displacement_pct = ranked_displacement[k] / static_cast<double>(m.experiments);
+        m.ranked_turn_pct = ranked_turn[k] / static_cast<double>(m.experiments);
     }
     return means;
 }
@@ -273,11 +307,16 @@ std::string markdown_corners(const ErrorRow& r, bool mean) {
 std::string markdown_corner_footnote(const std::vector<ErrorRow>& rows, bool mean) {
     const bool marked = std::any_of(rows.begin(), rows.end(), [](const ErrorRow& r) { return !r.corners_match; });
     if (!marked) return {};
-    return std::string("\n\u2020 ") +
-           (mean ? "the RDP corners of the track did not match the course's in some experiments (matched/experiments)"
-                 : "the RDP corners of the track do not match the course's (found of true)") +
-           ": the turn error then scores only the corners found, so the row is ranked after every row that matches, "
-           "by what it got wrong (final error, then leg error), and is never the best.\n";
+    if (mean) {
+        return "\n\u2020 the RDP corners of the track did not match the course's in some experiments "
+               "(matched/experiments): the turn error then scores only the corners found, so each such experiment "
+               "counts what it got wrong (its final error, when larger) in place of its displacement or turn error "
+               "in the row's rank; a row that matched in no experiment is ranked after every other row, by final "
+               "error, then leg error, and is never the best.\n";
+    }
+    return "\n\u2020 the RDP corners of the track do not match the course's (found of true): the turn error then "
+           "scores only the corners found, so the row is ranked after every row that matches, by what it got wrong "
+           "(final error, then leg error), and is never the best.\n";
 }
 
 namespace {
@@ -285,8 +324,14 @@ namespace {
 void write_best(std::ostream& out, const std::vector<ErrorRow>& rows) {
     if (rows.size() < 2) return;
     const ErrorRow* best = best_row(rows);
-    if (best) out << "\nBest: " << best->algorithm << ".\n";
-    else out << "\nBest: none (no row matches the course's corners with finite errors).\n";
+    if (best && mismatched_experiments(*best) > 0) {
+        out << "\nBest: " << best->algorithm << " (corners missed in " << mismatched_experiments(*best) << " of "
+            << best->experiments << " experiments).\n";
+    } else if (best) {
+        out << "\nBest: " << best->algorithm << ".\n";
+    } else {
+        out << "\nBest: none (no row matches the course's corners with finite errors).\n";
+    }
 }
 
 }  // namespace
@@ -413,6 +458,8 @@ nlohmann::json json_rows(const std::vector<ErrorRow>& rows, bool mean) {
             j["worst_final_pct"] = number_or_null(r.worst_final_pct);
             j["legs_unmatched"] = r.legs_unmatched;
             j["corner_mismatches"] = r.corner_mismatches;
+            j["ranked_displacement_pct"] = number_or_null(ranking_measure(r, &ErrorRow::displacement_pct));
+            j["ranked_turn_pct"] = number_or_null(ranking_measure(r, &ErrorRow::turn_pct));
         } else {
             j["corners"] = r.corners;
             j["true_corners"] = r.true_corners;

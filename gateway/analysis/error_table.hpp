@@ -40,6 +40,12 @@ struct ErrorRow {
     std::size_t legs_unmatched = 0;     ///< a mean row: experiments whose legs did not match
     std::size_t corner_mismatches = 0;  ///< a mean row: experiments whose corners did not match
     double worst_final_pct = kNone;     ///< a mean row: the largest final % among its experiments
+    /// A mean row: what rank_by_displacement (rank_by_turn) ranks it by, the mean over its
+    /// experiments of each one's displacement % (turn %), an experiment whose corners did not
+    /// match counting its final % instead when that is larger (what it got wrong). NaN in other
+    /// rows (ranked by displacement % or turn % itself).
+    double ranked_displacement_pct = kNone;
+    double ranked_turn_pct = kNone;
     /// Distance of the last estimated point to the truth file's last position, when there is one.
     bool has_truth_final = false;
     double truth_final_m = kNone, truth_final_pct = kNone;
@@ -54,13 +60,19 @@ ErrorRow error_row(const ExperimentResult& r);
 /// Ranked best first by displacement % (the thesis's table 20 order), then turn %, then name.
 /// Rows whose corners do not match the course's, and rows with a non-finite number (a diverged
 /// estimate), rank after every other row, by what they got wrong: final %, then leg %, then name.
+/// A mean row whose corners matched in some of its experiments but not all is ranked with the
+/// matching rows by ranked_displacement_pct (each mismatched experiment counting what it got
+/// wrong), so that one extra corner in one run of eleven does not rank a good estimator below a
+/// bad one that matched everywhere; a mean row that matched in none ranks after, as a
+/// mismatched row.
 void rank_by_displacement(std::vector<ErrorRow>& rows);
 /// Ranked best first by turn % (table 21), then displacement %, then name; the rows that do not
 /// match or are not finite after them, as in rank_by_displacement.
 void rank_by_turn(std::vector<ErrorRow>& rows);
 
-/// The best of ranked `rows`: the first whose corners match and whose numbers are finite;
-/// nullptr when there is none (a mismatched row is never the best).
+/// The best of ranked `rows`: the first whose corners match (a mean row: in at least one of its
+/// experiments) and whose numbers are finite; nullptr when there is none (a mismatched row is
+/// never the best).
 const ErrorRow* best_row(const std::vector<ErrorRow>& rows);
 
 /// Per algorithm, the mean of each column over the experiments it appears in (tables 19-21),

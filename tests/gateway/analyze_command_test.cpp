@@ -695,6 +695,52 @@ TEST(ErrorTable, MeanRowsCountMismatchesAndAverageOnlyMatchedLegs) {
     EXPECT_FALSE(j[1].at("corners_match").get<bool>());
 }
 
+TEST(ErrorTable, MeanRowWithOneMismatchedRunRanksByWhatItsRunsGotWrong) {
+    // indsim validation: "good" misses by one extra RDP corner in 1 of 11 runs, "bad" (19 %
+    // displacement, a track turned about its start) matches everywhere, "never" misses every run
+    // with tiny errors. The mean row of "good" is still marked, but ranks first.
+    std::vector<std::vector<ErrorRow>> per;
+    for (int i = 0; i < 11; ++i) {
+        per.push_back({row("bad", 19.0, 60.0, 9.0, true), row("good", 0.24, 0.5, 1.0, i != 3),
+                       row("never", 0.01, 0.02, 0.1, false)});
+        for (ErrorRow& r : per.back()) r.turn_pct = 0.8 * r.displacement_pct;
+    }
+    std::vector<ErrorRow> means = mean_rows(per);
+    ASSERT_EQ(means.size(), 3u);
+    for (auto rank : {rank_by_displacement, rank_by_turn}) {
+        std::vector<ErrorRow> r = means;
+        rank(r);
+        EXPECT_EQ(r[0].algorithm, "good");
+        EXPECT_EQ(r[1].algorithm, "bad");
+        EXPECT_EQ(r[2].algorithm, "never") << "matched in no run: after every other, never the best";
+        ASSERT_NE(best_row(r), nullptr);
+        EXPECT_EQ(best_row(r)->algorithm, "good");
+    }
+    rank_by_displacement(means);
+    const ErrorRow& good = means[0];
+    EXPECT_FALSE(good.corners_match);
+    EXPECT_EQ(good.corner_mismatches, 1u);
+    // The mismatched run counts its final error (0.5 %) in place of its displacement (0.24 %).
+    EXPECT_NEAR(good.ranked_displacement_pct, (10 * 0.24 + 0.5) / 11.0, 1e-12);
+    EXPECT_NEAR(good.displacement_pct, 0.24, 1e-12);
+    std::ostringstream md;
+    write_markdown_table(md, means, TableKind::overall);
+    EXPECT_NE(md.str().find("| 10/11 \u2020 |"), std::string::npos) << md.str();
+    EXPECT_NE(md.str().find("Best: good (corners missed in 1 of 11 experiments)."), std::string::npos) << md.str();
+    const auto j = json_rows(means, true);
+    EXPECT_EQ(j[0].at("corner_mismatches"), 1);
+    EXPECT_NEAR(j[0].at("ranked_displacement_pct").get<double>(), good.ranked_displacement_pct, 1e-12);
+    EXPECT_NEAR(j[1].at("ranked_displacement_pct").get<double>(), 19.0, 1e-12);
+
+    // A mismatched run that got much wrong still weighs: "good" with a 300 % final error in that
+    // run (27.5 % over the eleven) ranks below "bad".
+    per[3][1].final_pct = 300.0;
+    std::vector<ErrorRow> worse = mean_rows(per);
+    rank_by_displacement(worse);
+    EXPECT_EQ(worse[0].algorithm, "bad");
+    EXPECT_EQ(worse[1].algorithm, "good");
+}
+
 TEST(TrackPlot, EqualAspectAndSurvivesDivergedTracks) {
     TrackPlot plot;
     plot.title = "a <b> & \"c\"";
