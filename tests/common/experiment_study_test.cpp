@@ -134,12 +134,16 @@ TEST(ExperimentStudy, MadgwickThroughTheSameDefaultsAtItsMeasuredLevel) {
     // rest left to converge on after the turn. Since the starting rest is judged against its own
     // gravity (docs/notes-rest.md): 0.72 / 1.25 / 4.55 %, worst experiment 2.78 %; the final rise
     // is seed 1's squares (1.00 -> 26.8 %), which now runs away after a corner as seeds 3-4's
-    // squares already did (24-28 %), its track the same to 1 cm for the first 110 s.
+    // squares already did (24-28 %), its track the same to 1 cm for the first 110 s. Since the
+    // stop's plausibility test judges speed with the tilt the last rest read, not the filter's
+    // (docs/notes-stops14.md: the runaway was the filter's tilt after a turn in place, a false
+    // speed that refused every stop until the override): 0.47 / 0.74 / 1.38 %, worst experiment
+    // 1.15 %, squares 0.3-0.9 % final on every seed.
     const Summary s = study(StudyOptions{}, "madgwick");
-    EXPECT_LE(s.displacement_pct, 0.8);
-    EXPECT_LE(s.turn_pct, 1.35);
-    EXPECT_LE(s.final_pct, 4.65);
-    EXPECT_LE(s.worst_experiment_mean_pct, 3.0);
+    EXPECT_LE(s.displacement_pct, 0.5);
+    EXPECT_LE(s.turn_pct, 0.8);
+    EXPECT_LE(s.final_pct, 1.5);
+    EXPECT_LE(s.worst_experiment_mean_pct, 1.25);
 }
 
 TEST(ExperimentStudy, EveryEstimatorRunsThroughBothPipelinesWithFiniteOutput) {
