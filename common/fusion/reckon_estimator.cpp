@@ -73,7 +73,17 @@ ReckonCoefficients ReckonCoefficients::derive(const ReckonParams& p, double dt_s
     c.dt_s = dt_s;
     c.acc_lp = Butterworth2Coefficients::for_time_constant(p.tau_acc_s, dt_s);
     c.rest_lp = Butterworth2Coefficients::for_time_constant(p.rest.filter_tau_s, dt_s);
-    c.mag_current_lp = Butterworth2Coefficients::for_time_constant(p.mag.current_tau_s, dt_s);
+    return c;
+}
+
+ReckonMagCoefficients ReckonMagCoefficients::derive(const ReckonParams& p, double dt_s) noexcept {
+    ReckonMagCoefficients c;
+    c.dt_s = dt_s;
+    // Below twice its time constant the low-pass filters; from there (0.1 s, 10 Hz, by default)
+    // it passes the reading through, which restarts it at that reading (LowPass2::step).
+    if (dt_s < 2.0 * p.mag.current_tau_s) {
+        c.mag_current_lp = Butterworth2Coefficients::for_time_constant(p.mag.current_tau_s, dt_s);
+    }
     c.k_mag = first_order_gain(dt_s, p.tau_mag_s);
     c.k_mag_ref = first_order_gain(dt_s, p.mag.ref_tau_s);
     return c;
@@ -89,6 +99,15 @@ const ReckonCoefficients& ReckonEstimator::coefficients_for(double dt_s) noexcep
         coeffs_ = ReckonCoefficients::derive(params_, dt_s);
     }
     return coeffs_;
+}
+
+const ReckonMagCoefficients& ReckonEstimator::mag_coefficients_for(double dt_s) noexcept {
+    if (mag_coeffs_[0].is_for(dt_s)) return mag_coeffs_[0];
+    if (mag_coeffs_[1].is_for(dt_s)) return mag_coeffs_[1];
+    ReckonMagCoefficients& c = mag_coeffs_[mag_coeffs_next_];
+    mag_coeffs_next_ = 1 - mag_coeffs_next_;
+    c = ReckonMagCoefficients::derive(params_, dt_s);
+    return c;
 }
 
 Eigen::Quaterniond ReckonEstimator::orientation_6d() const noexcept {
@@ -136,6 +155,7 @@ void ReckonEstimator::update(const ImuSample& s, double dt_s) noexcept {
         const bool mag_ignored = st.flags.mag_ignored;
         reset(mag_ignored ? orientation_from_acc(s.acc_mps2) : orientation_from_acc_mag(s.acc_mps2, *s.mag_uT));
         st.flags.mag_ignored = mag_ignored;
+        if (!mag_ignored) st.mag_interval_s = 0.0;  // this reading starts the magnetometer's clock
         return;
     }
 
@@ -145,6 +165,9 @@ void ReckonEstimator::update(const ImuSample& s, double dt_s) noexcept {
     if (step_ok) st.last_dt_s = dt_s;
     const double dt = step_ok ? dt_s : (st.last_dt_s > 0.0 ? st.last_dt_s : kNominalDt_s);
     const ReckonCoefficients& c = coefficients_for(dt);
+    // The magnetometer's own clock: the time since its last reading, bounded (see
+    // ReckonMagCoefficients::kMaxStep_s); correct_heading() restarts it at every reading.
+    if (st.mag_interval_s >= 0.0) st.mag_interval_s = std::min(st.mag_interval_s + dt, ReckonMagCoefficients::kMaxStep_s);
 
     // Strapdown integration of the bias-corrected angular rate into the almost-inertial frame
     // (VQF: gyroscope strapdown integration), with the exponential map.
@@ -163,7 +186,7 @@ void ReckonEstimator::update(const ImuSample& s, double dt_s) noexcept {
 
     const Eigen::Matrix3d r6 = (st.q_acc * st.q_gyro).toRotationMatrix();  // body -> earth (6D)
     if (acc_ok && bias_estimation) estimate_bias(r6, correction_xy, at_rest, dt, c);
-    if (!st.flags.mag_ignored) correct_heading(s, r6, omega, dt, c);
+    if (!st.flags.mag_ignored) correct_heading(s, r6, omega, dt);
 }
 
 Eigen::Vector2d ReckonEstimator::correct_inclination(const ImuSample& s, double dt, const ReckonCoefficients& c) noexcept {
@@ -257,8 +280,15 @@ void ReckonEstimator::estimate_bias(const Eigen::Matrix3d& r, const Eigen::Vecto
 }
 
 void ReckonEstimator::correct_heading(const ImuSample& s, const Eigen::Matrix3d& r6, const Eigen::Vector3d& omega,
-                                      double dt, const ReckonCoefficients& c) noexcept {
+                                      double dt) noexcept {
     ReckonState& st = state_;
+    // Every magnetometer time constant (detector low-pass and timers, reference and delay
+    // filters, heading gain) counts the time since the previous reading: with a reading on every
+    // n-th IMU sample, the IMU step would stretch them n times. The first reading after reset()
+    // has no previous one and counts as one IMU step.
+    const double dt_mag = st.mag_interval_s > 0.0 ? st.mag_interval_s : dt;
+    st.mag_interval_s = 0.0;
+    const ReckonMagCoefficients& c = mag_coefficients_for(dt_mag);
 
     // The field in the earth frame of the 6D estimate: its horizontal direction gives the heading
     // offset, its angle to the horizontal (dip) and its norm tell a homogeneous field from a
@@ -275,14 +305,14 @@ void ReckonEstimator::correct_heading(const ImuSample& s, const Eigen::Matrix3d&
     double factor = 1.0;
     if (params_.mag_disturbance_rejection) {
         const double dip = fast_asin(std::clamp(m_e.z() / norm, -1.0, 1.0));
-        factor = st.mag.update(norm, dip, omega_e.norm(), dt, params_.mag, c.mag_current_lp, c.k_mag_ref);
+        factor = st.mag.update(norm, dip, omega_e.norm(), dt_mag, params_.mag, c.mag_current_lp, c.k_mag_ref);
     }
     if (factor <= 0.0) {
         st.flags.mag_ignored = true;
         return;
     }
     if (params_.mag_delay_estimation && !st.mag.disturbed) {
-        st.mag_delay.update(m_measured_e / m_measured_e.norm(), omega_e, dt, params_.mag_delay, c.k_mag_ref);
+        st.mag_delay.update(m_measured_e / m_measured_e.norm(), omega_e, dt_mag, params_.mag_delay, c.k_mag_ref);
     }
 
     // Magnetic north is +y. The field turned by the current offset delta points at +y when delta

@@ -9,6 +9,8 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
+
 namespace reckon {
 
 /// Reckon's own orientation estimator, designed after VQF:
@@ -68,11 +70,33 @@ struct ReckonCoefficients {
     double dt_s = 0.0;                       ///< the step these are for [s]; 0: none yet
     Butterworth2Coefficients acc_lp;         ///< tau_acc
     Butterworth2Coefficients rest_lp;        ///< rest.filter_tau
-    Butterworth2Coefficients mag_current_lp; ///< mag.current_tau
-    double k_mag = 0.0;       ///< heading gain per step, 1 - exp(-dt / tau_mag) [1]
-    double k_mag_ref = 0.0;   ///< reference-field gain per step, 1 - exp(-dt / mag.ref_tau) [1]
 
     static ReckonCoefficients derive(const ReckonParams& p, double dt_s) noexcept;
+};
+
+/// The same for the magnetometer's own step, the time since its previous reading (VQF's
+/// separate magnetometer sampling time): the AK8963 gives at most 100 Hz, so under a faster IMU
+/// a reading comes only every few samples, and every magnetometer time constant must count the
+/// time between readings, not the IMU's step.
+struct ReckonMagCoefficients {
+    /// The longest step a reading counts as [s]: a gap without readings (a field beyond the
+    /// sensor's range, a lost bus transfer) counts as this long, so that one reading after it
+    /// neither fills the detector's timers nor replaces the gyro's heading. Four times the
+    /// AK8963's slowest continuous mode (8 Hz, 125 ms).
+    static constexpr double kMaxStep_s = 0.5;
+
+    double dt_s = 0.0;                       ///< the magnetometer step these are for [s]; 0: none yet
+    /// mag.current_tau; pass-through (the filter restarts at the reading) once the step reaches
+    /// twice that time constant: the filter's cutoff is then near the Nyquist frequency of the
+    /// readings, where the bilinear Butterworth rings instead of filtering, and its state is stale.
+    Butterworth2Coefficients mag_current_lp;
+    double k_mag = 0.0;       ///< heading gain per reading, 1 - exp(-dt / tau_mag) [1]
+    double k_mag_ref = 0.0;   ///< reference-field gain per reading, 1 - exp(-dt / mag.ref_tau) [1]
+
+    static ReckonMagCoefficients derive(const ReckonParams& p, double dt_s) noexcept;
+    bool is_for(double dt) const noexcept {
+        return dt_s > 0.0 && std::abs(dt - dt_s) <= ReckonCoefficients::kDtTolerance * dt_s;
+    }
 };
 
 /// Everything that update() changes (VQF's "state"): copy it to snapshot, set_state() to replay.
@@ -91,6 +115,9 @@ struct ReckonState {
     MagDelayEstimator mag_delay;
     int heading_init_samples = 0;  ///< magnetometer samples averaged so far; -1: averaging over
     double last_dt_s = 0.0;        ///< the last valid step [s]
+    /// Time since the last magnetometer reading, at most ReckonMagCoefficients::kMaxStep_s [s];
+    /// < 0: no reading since reset() (the first one counts as one IMU step).
+    double mag_interval_s = -1.0;
     EstimatorFlags flags{};
 };
 
@@ -129,15 +156,20 @@ public:
 
 private:
     const ReckonCoefficients& coefficients_for(double dt_s) noexcept;
+    const ReckonMagCoefficients& mag_coefficients_for(double dt_s) noexcept;
     Eigen::Vector2d correct_inclination(const ImuSample& s, double dt_s, const ReckonCoefficients& c) noexcept;
     void estimate_bias(const Eigen::Matrix3d& r6, const Eigen::Vector2d& correction_xy, bool at_rest, double dt_s,
                        const ReckonCoefficients& c) noexcept;
     void correct_heading(const ImuSample& s, const Eigen::Matrix3d& r6, const Eigen::Vector3d& omega_rads,
-                         double dt_s, const ReckonCoefficients& c) noexcept;
+                         double dt_s) noexcept;
 
     ReckonParams params_;
     bool configured_rest_bias_ = true, configured_motion_bias_ = true;  ///< as constructed
     ReckonCoefficients coeffs_;
+    /// Two magnetometer steps: an IMU rate that is not a multiple of the magnetometer's (125 Hz
+    /// against 100 Hz) alternates between one and two IMU steps per reading.
+    ReckonMagCoefficients mag_coeffs_[2];
+    int mag_coeffs_next_ = 0;  ///< the slot a new magnetometer step replaces
     ReckonState state_;
 };
 

@@ -12,6 +12,7 @@
 #include "common/fusion/butterworth.hpp"
 #include "common/fusion/estimator_registry.hpp"
 #include "common/fusion/mag_delay_estimator.hpp"
+#include "common/fusion/mag_rejection.hpp"
 #include "common/fusion/reckon_estimator.hpp"
 #include "common/fusion/rest_detector.hpp"
 #include "common/math/quaternion.hpp"
@@ -24,6 +25,7 @@
 #include <functional>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace reckon {
@@ -461,6 +463,201 @@ TEST(ReckonEstimator, RegistryBuildsBothVariantsWithTheirParameters) {
     ASSERT_NE(r, nullptr);
     EXPECT_DOUBLE_EQ(r->params().tau_acc_s, 2.0);
     EXPECT_FALSE(r->params().mag_disturbance_rejection);
+}
+
+
+// The magnetometer has its own sampling: the AK8963 gives at most 100 Hz while the IMU runs at
+// 20-1000 Hz, so a reading comes on every n-th sample. Runs `sim` through `est` with a reading on
+// every `every`-th sample only (the others have none, as the node's driver delivers them), calling
+// `check(sample, disturbed_before)` after every update; the readings come at the same times
+// whatever the IMU rate (every 10 ms when every * sim.dt_s = 0.01 s).
+struct SparseMagnetometer {
+    Simulation sim;
+    int every = 1;
+    long steps = 0;
+
+    SparseMagnetometer(double imu_hz, int every_nth) : every(every_nth) { sim.dt_s = 1.0 / imu_hz; }
+
+    void run(ReckonEstimator& est, double seconds,
+             const std::function<void(const ImuSample&, bool disturbed_before)>& check = {}) {
+        const long n = std::lround(seconds / sim.dt_s);
+        for (long i = 0; i < n; ++i) {
+            ImuSample s = sim.step();
+            if (++steps % every != 0) s.mag_uT.reset();
+            const bool disturbed_before = est.mag_disturbed();
+            est.update(s, sim.dt_s);
+            if (check) check(s, disturbed_before);
+        }
+    }
+};
+
+// The three configurations of one scene: 100 Hz with a reading on every sample, 200 Hz with one on
+// every 2nd, 1000 Hz with one on every 10th (the AK8963's 100 Hz under the fastest IMU rate).
+struct MagRate {
+    double imu_hz;
+    int every;
+};
+constexpr MagRate kMagRates[] = {{100.0, 1}, {200.0, 2}, {1000.0, 10}};
+// Two readings at 100 Hz, plus rounding of the summed steps.
+constexpr double kMagTimeTolerance_s = 0.021;
+
+TEST(ReckonMagnetometerRate, FirstFieldDetectionAndRejectionLastTheSameSecondsAtEveryImuRate) {
+    // At rest (no rotation: the first field needs none, a later one cannot be accepted): the
+    // first field is accepted after new_first_time (5 s); at 10 s the field becomes 30 % stronger
+    // and turns 40 deg; it is rejected within a few low-pass time constants (0.05 s) and fully
+    // for max_rejection_time (60 s), then used with the reduced gain. These are seconds, not
+    // readings and not IMU samples: before the magnetometer had its own time base, 200 Hz took
+    // 10 s to accept the first field and 1000 Hz 50 s (past the disturbance, which it then took
+    // for the first field).
+    struct Times {
+        double accepted_s = -1.0, rejected_s = -1.0, released_s = -1.0;
+    };
+    std::vector<Times> times;
+    for (const MagRate& rate : kMagRates) {
+        SparseMagnetometer run(rate.imu_hz, rate.every);
+        run.sim.q = from_euler_zyx({10 * kDeg, -15 * kDeg, 30 * kDeg});
+        run.sim.field_enu = [](double t) -> Eigen::Vector3d {
+            return t < 10.0 ? kFieldEnu_uT : Eigen::Vector3d(1.3 * (rotation_about_z(40 * kDeg) * kFieldEnu_uT));
+        };
+        ReckonEstimator est;
+        Times tm;
+        int wrong_flags = 0;
+        run.run(est, 75.0, [&](const ImuSample& s, bool disturbed_before) {
+            const double t = run.sim.t;
+            if (!s.mag_uT) {
+                // No reading: nothing was rejected, the field is unused, and the verdict of the
+                // last reading stands.
+                if (mag_rejected(est, s) || !est.flags().mag_ignored || est.mag_disturbed() != disturbed_before) ++wrong_flags;
+                return;
+            }
+            if (tm.accepted_s < 0.0 && est.state().mag.ref_valid) tm.accepted_s = t;
+            if (tm.rejected_s < 0.0 && t >= 10.0 && mag_rejected(est, s)) tm.rejected_s = t;
+            if (tm.rejected_s >= 0.0 && tm.released_s < 0.0 && !est.flags().mag_ignored) tm.released_s = t;
+            // A reading is rejected exactly while it is judged disturbed and the budget lasts.
+            if (mag_rejected(est, s) != (est.mag_disturbed() && tm.released_s < 0.0)) ++wrong_flags;
+        });
+        EXPECT_EQ(wrong_flags, 0) << rate.imu_hz << " Hz";
+        EXPECT_NEAR(tm.accepted_s, 5.0, 0.05) << rate.imu_hz << " Hz";
+        EXPECT_NEAR(tm.rejected_s, 10.0, 0.1) << rate.imu_hz << " Hz";
+        EXPECT_NEAR(tm.released_s - tm.rejected_s, 60.0, 0.05) << rate.imu_hz << " Hz";
+        const std::string hz = std::to_string(static_cast<int>(rate.imu_hz));
+        RecordProperty("accepted_s_" + hz, std::to_string(tm.accepted_s));
+        RecordProperty("rejected_s_" + hz, std::to_string(tm.rejected_s));
+        RecordProperty("released_s_" + hz, std::to_string(tm.released_s));
+        times.push_back(tm);
+    }
+    for (std::size_t i = 1; i < times.size(); ++i) {
+        EXPECT_NEAR(times[i].accepted_s, times[0].accepted_s, kMagTimeTolerance_s) << kMagRates[i].imu_hz << " Hz";
+        EXPECT_NEAR(times[i].rejected_s, times[0].rejected_s, kMagTimeTolerance_s) << kMagRates[i].imu_hz << " Hz";
+        EXPECT_NEAR(times[i].released_s, times[0].released_s, kMagTimeTolerance_s) << kMagRates[i].imu_hz << " Hz";
+    }
+}
+
+TEST(ReckonMagnetometerRate, ANewHomogeneousFieldIsAcceptedAfterTheSameSecondsAtEveryImuRate) {
+    // The scene of AcceptsANewHomogeneousFieldAfterAWhile: turning, the field changes for good at
+    // 30 s and becomes the reference after new_time (20 s) of turning faster than 20 deg/s.
+    const Eigen::Vector3d new_field(0.0, 30.0, -40.0);
+    std::vector<double> accepted;
+    for (const MagRate& rate : kMagRates) {
+        SparseMagnetometer run(rate.imu_hz, rate.every);
+        run.sim.rate = [](double t) -> Eigen::Vector3d { return 0.6 * tumble(t); };
+        run.sim.field_enu = [&](double t) -> Eigen::Vector3d { return t < 30.0 ? kFieldEnu_uT : new_field; };
+        ReckonEstimator est;
+        double disturbed_s = -1.0, accepted_s = -1.0;
+        int wrong_flags = 0;
+        run.run(est, 80.0, [&](const ImuSample& s, bool disturbed_before) {
+            if (!s.mag_uT) {
+                if (mag_rejected(est, s) || !est.flags().mag_ignored || est.mag_disturbed() != disturbed_before) ++wrong_flags;
+                return;
+            }
+            if (run.sim.t < 30.0) return;
+            if (disturbed_s < 0.0 && est.mag_disturbed()) disturbed_s = run.sim.t;
+            if (disturbed_s >= 0.0 && accepted_s < 0.0 && !est.mag_disturbed()) accepted_s = run.sim.t;
+        });
+        EXPECT_EQ(wrong_flags, 0) << rate.imu_hz << " Hz";
+        EXPECT_NEAR(disturbed_s, 30.0, 0.1) << rate.imu_hz << " Hz";
+        EXPECT_GT(accepted_s, 50.0) << rate.imu_hz << " Hz";  // 20 s of fast enough turning, at least
+        EXPECT_LT(accepted_s, 75.0) << rate.imu_hz << " Hz";
+        EXPECT_NEAR(est.state().mag.ref_norm_uT, new_field.norm(), 0.5) << rate.imu_hz << " Hz";
+        RecordProperty("accepted_s_" + std::to_string(static_cast<int>(rate.imu_hz)), std::to_string(accepted_s));
+        accepted.push_back(accepted_s);
+    }
+    // Only turning faster than 20 deg/s counts, and the turn rate crosses that gate dozens of times
+    // in those 20 s; at each crossing one reading more or less may count, since the gyro sample
+    // that goes with a reading is the rate 1 ms (1000 Hz) or 10 ms (100 Hz) earlier. Measured:
+    // 50.62 s, 50.63 s, 50.59 s (before the fix: 73.45 s at 200 Hz, never within 80 s at 1000 Hz).
+    for (std::size_t i = 1; i < accepted.size(); ++i) {
+        EXPECT_NEAR(accepted[i], accepted[0], 0.05) << kMagRates[i].imu_hz << " Hz";
+    }
+}
+
+TEST(ReckonMagnetometerRate, HeadingConvergesWithTauMagAtEveryImuRate) {
+    // At rest and noise-free, the heading turned 10 deg off comes back as exp(-t / tau_mag): it is
+    // within 10 deg / e after tau_mag (9 s) at every IMU rate, not after tau_mag times the
+    // number of samples per reading.
+    const double tau_mag_s = ReckonParams{}.tau_mag_s;
+    std::vector<double> crossed;
+    for (const MagRate& rate : kMagRates) {
+        SparseMagnetometer run(rate.imu_hz, rate.every);
+        run.sim.q = from_euler_zyx({5 * kDeg, 10 * kDeg, 40 * kDeg});
+        run.sim.gyro_noise_rads = run.sim.acc_noise_mps2 = run.sim.mag_noise_uT = 0.0;
+        ReckonEstimator est;
+        run.run(est, 30.0);  // the start-up mean is over, the reference field learnt
+        ASSERT_LT(heading_error_rad(est.orientation(), run.sim.q), 0.01 * kDeg) << rate.imu_hz << " Hz";
+        ReckonState st = est.state();
+        st.q_heading = rotation_about_z(10 * kDeg) * st.q_heading;
+        est.set_state(st);
+        const double t0 = run.sim.t;
+        double crossed_s = -1.0;
+        run.run(est, 2.0 * tau_mag_s, [&](const ImuSample&, bool) {
+            if (crossed_s < 0.0 && heading_error_rad(est.orientation(), run.sim.q) < 10.0 * kDeg / std::exp(1.0)) {
+                crossed_s = run.sim.t - t0;
+            }
+        });
+        EXPECT_NEAR(crossed_s, tau_mag_s, 0.05) << rate.imu_hz << " Hz";
+        RecordProperty("crossed_s_" + std::to_string(static_cast<int>(rate.imu_hz)), std::to_string(crossed_s));
+        crossed.push_back(crossed_s);
+    }
+    for (std::size_t i = 1; i < crossed.size(); ++i) {
+        EXPECT_NEAR(crossed[i], crossed[0], kMagTimeTolerance_s) << kMagRates[i].imu_hz << " Hz";
+    }
+}
+
+TEST(ReckonMagnetometerRate, ALongGapWithoutReadingsCountsAsABoundedStep) {
+    // 10 s without a reading (a magnet that overflowed the AK8963, a cable): the next reading does
+    // not count as 10 s. The first field (2 s of readings before the gap) is not accepted by the
+    // first reading after it, the low-pass restarts at that reading instead of ringing from a
+    // filter derived for a 10 s step, the homogeneous field is never judged disturbed, and the
+    // heading, turned 10 deg off during the gap, is not pulled all the way back by one reading.
+    SparseMagnetometer run(100.0, 1);
+    run.sim.q = from_euler_zyx({5 * kDeg, 10 * kDeg, 40 * kDeg});
+    ReckonEstimator est;
+    run.run(est, 2.0);
+    ASSERT_FALSE(est.state().mag.ref_valid);
+    for (int i = 0; i < 1000; ++i) {
+        ImuSample s = run.sim.step();
+        s.mag_uT.reset();
+        est.update(s, run.sim.dt_s);
+    }
+    ReckonState st = est.state();
+    st.q_heading = rotation_about_z(10 * kDeg) * st.q_heading;
+    est.set_state(st);
+    ImuSample s = run.sim.step();
+    est.update(s, run.sim.dt_s);
+    EXPECT_FALSE(est.state().mag.ref_valid);
+    EXPECT_NEAR(est.state().mag.current.out.x(), s.mag_uT->norm(), 1e-6);  // the reading itself (no delay at rest)
+    EXPECT_GT(heading_error_rad(est.orientation(), run.sim.q), 9.0 * kDeg);
+    double first_field_s = -1.0;
+    int disturbed = 0;
+    const double t_gap_end = run.sim.t;
+    run.run(est, 30.0, [&](const ImuSample&, bool) {
+        if (first_field_s < 0.0 && est.state().mag.ref_valid) first_field_s = run.sim.t - t_gap_end;
+        if (est.mag_disturbed()) ++disturbed;
+    });
+    EXPECT_EQ(disturbed, 0);
+    EXPECT_GT(first_field_s, 2.0);  // 5 s of readings in all, at most a bounded step from the gap
+    EXPECT_LT(first_field_s, 3.1);
+    EXPECT_LT(heading_error_rad(est.orientation(), run.sim.q), 1.0 * kDeg);
 }
 
 }  // namespace reckon_estimator_test
