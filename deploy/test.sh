@@ -96,7 +96,9 @@ stage "fuzz targets (libFuzzer)" ctest --test-dir "$san_dir" -L fuzz --output-on
 # and reports a valid Boost.System error category as "invalid vptr"). The other cuts the air for
 # 60 s and checks that every fix arrives once after it: a minute and a half of waiting, the longest
 # test by far, through code paths the other sanitized tests run too (the node's journal, resends,
-# receipts, the gateway's duplicate check).
+# receipts, the gateway's duplicate check). A third simulates an hour of SF12 traffic through the
+# duty-cycle planner (about a minute at -O0 under the sanitizers, the longest there); the SF7 hour
+# beside it runs the same code under them in seconds.
 stage "suites under ASan + UBSan" ctest --test-dir "$san_dir" -LE 'fuzz|browser|deploy' \
-  -E '_NOT_BUILT$|UsedUpDescriptorsDoNotSpinTheGatewayAndItRecovers|StoreAndForwardFillsA60SecondOutageWithEveryFixOnce' \
+  -E '_NOT_BUILT$|UsedUpDescriptorsDoNotSpinTheGatewayAndItRecovers|StoreAndForwardFillsA60SecondOutageWithEveryFixOnce|SimulatedHourAtSf12StaysInBudgetAndQueuesTheRest' \
   --output-on-failure -j"$jobs" --timeout 600
