@@ -118,6 +118,20 @@ std::unique_ptr<ImuSource> sim_imu(const NodeConfig& c) {
     return std::make_unique<Mpu9250Source>(s);
 }
 
+/// A node of id 6 in `dir` that talks v1 to a TestGateway on `gateway_port` over loopback, sampling
+/// the emulated IMU at 50 Hz, with a status every second and no duty-cycle limit.
+NodeConfig v1_node_config(const std::filesystem::path& dir, std::uint16_t gateway_port) {
+    NodeConfig c;
+    c.key = testing::write_key_file(dir / "node-6.json", 6);
+    c.log_dir = dir / "logs";
+    c.http = {"127.0.0.1", 0};
+    c.air = {"127.0.0.1", gateway_port};
+    c.region = "none";
+    c.status_interval_s = 1.0;
+    c.rate_hz = 50.0;
+    return c;
+}
+
 /// Runs the node's io_context until `done` holds (checked every 20 ms) or `timeout`.
 bool run_until(boost::asio::io_context& io, const std::function<bool()>& done, std::chrono::milliseconds timeout) {
     bool met = false;
@@ -147,14 +161,7 @@ bool run_until(boost::asio::io_context& io, const std::function<bool()>& done, s
 TEST(NodeAppV1, SpeaksV1ExecutesCommandsOnceAndDeliversAcrossARestart) {
     const testing::TempDir dir("reckon-node-v1");
     TestGateway gw(testing::test_key(1), 6);
-    NodeConfig c;
-    c.key = testing::write_key_file(dir / "node-6.json", 6);
-    c.log_dir = dir / "logs";
-    c.http = {"127.0.0.1", 0};
-    c.air = {"127.0.0.1", gw.port()};
-    c.region = "none";
-    c.status_interval_s = 1.0;
-    c.rate_hz = 50.0;
+    NodeConfig c = v1_node_config(dir.path(), gw.port());
     c.fix_rate_hz = 10.0;
 
     std::uint32_t run1_highest = 0;
@@ -255,14 +262,7 @@ TEST(NodeAppV1, StatusCarriesTheMagnetometerVerdictsAndNoBlockWithoutTheMagnetom
     for (const bool use_mag : {true, false}) {
         const testing::TempDir dir(use_mag ? "reckon-node-mag" : "reckon-node-nomag");
         TestGateway gw(testing::test_key(1), 6);
-        NodeConfig c;
-        c.key = testing::write_key_file(dir / "node-6.json", 6);
-        c.log_dir = dir / "logs";
-        c.http = {"127.0.0.1", 0};
-        c.air = {"127.0.0.1", gw.port()};
-        c.region = "none";
-        c.status_interval_s = 1.0;
-        c.rate_hz = 50.0;
+        NodeConfig c = v1_node_config(dir.path(), gw.port());
         c.use_mag = use_mag;
         ImuSetup setup;
         setup.imu = c.imu;
