@@ -20,6 +20,7 @@ add_library(reckon_common
   config/json_fields.cpp
   config/lora_settings.cpp
   math/quaternion.cpp
+  fusion/estimator_wire_id.cpp
   fusion/fuse_run.cpp
   fusion/madgwick.cpp
   fusion/registrations.cpp

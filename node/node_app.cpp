@@ -3,6 +3,7 @@
 #include "common/calib/calibration_json.hpp"
 #include "common/config/mounting.hpp"
 #include "common/fusion/estimator_registry.hpp"
+#include "common/fusion/estimator_wire_id.hpp"
 #include "common/nav/gyro_bias_prior.hpp"
 #include "common/nav/pipelines.hpp"
 #include "common/math/quaternion.hpp"
@@ -137,7 +138,12 @@ NodeApp::NodeApp(asio::io_context& io, const NodeConfig& config, std::unique_ptr
                   << journal_.file().string() << "\n";
     }
     rx_window_ = receive_window(config_.lora);
-    estimator_id_ = estimator_index(navigator_->estimator().name()).value_or(0);
+    // The status frame names the estimator by its fixed wire id; one without an id is a defect of
+    // this build (tests/common/estimator_wire_id_test.cpp), not something to report as another.
+    const std::string_view running = navigator_->estimator().name();
+    const auto wire_id = estimator_wire_id(running);
+    if (!wire_id) throw std::logic_error("estimator " + std::string(running) + " has no wire id (common/fusion/estimator_wire_id.cpp)");
+    estimator_id_ = *wire_id;
 }
 
 NodeApp::~NodeApp() { stop(); }
@@ -406,9 +412,10 @@ std::string NodeApp::set_fix_interval(std::uint32_t ticks_10ms) {
 }
 
 std::string NodeApp::set_estimator(std::uint32_t id) {
-    const auto reg = estimator_registry();
-    if (id >= reg.size()) return "estimator id " + std::to_string(id) + " unknown (0.." + std::to_string(reg.size() - 1) + ")";
-    const EstimatorInfo& info = reg[id];
+    const auto name = estimator_name_for_wire_id(id);
+    const EstimatorInfo* found = name ? find_estimator(*name) : nullptr;
+    if (!found) return "estimator id " + std::to_string(id) + " unknown to this node (docs/wire-format.md, estimator ids)";
+    const EstimatorInfo& info = *found;
     if (!config_.use_mag && !info.has_imu_variant()) return std::string(info.name) + " needs the magnetometer (node runs --no-mag)";
     NodeConfig c = config_;
     c.algorithm = std::string(info.name);

@@ -29,6 +29,7 @@ add_executable(reckon_common_tests
   common/real_walks_test.cpp
   common/reference_harness.cpp
   common/simulator_test.cpp
+  common/estimator_wire_id_test.cpp
 )
 target_link_libraries(reckon_common_tests PRIVATE reckon_common reckon_text_file GTest::gtest_main)
 # The reference vectors and real recordings (tests/data, README there), read by tests/support/test_data.hpp.

@@ -51,10 +51,6 @@ std::span<const EstimatorInfo> estimator_registry() noexcept;
 /// The entry called `name`, or nullptr.
 const EstimatorInfo* find_estimator(std::string_view name) noexcept;
 
-/// The position of `name` in estimator_registry(): the estimator id of the wire's status frame
-/// and set-estimator command. std::nullopt for an unknown name.
-std::optional<std::uint32_t> estimator_index(std::string_view name) noexcept;
-
 /// Defaults of `info` for the variant, overridden by `overrides`. Throws std::invalid_argument
 /// naming the key for an unknown key or a value out of range.
 ParamValues resolve_params(const EstimatorInfo& info, bool use_magnetometer, const ParamValues& overrides);

@@ -27,12 +27,6 @@ const EstimatorInfo* find_estimator(std::string_view name) noexcept {
     return nullptr;
 }
 
-std::optional<std::uint32_t> estimator_index(std::string_view name) noexcept {
-    const EstimatorInfo* info = find_estimator(name);
-    if (!info) return std::nullopt;
-    return static_cast<std::uint32_t>(info - estimator_registry().data());
-}
-
 ParamValues resolve_params(const EstimatorInfo& info, bool use_magnetometer, const ParamValues& overrides) {
     ParamValues values;
     for (const ParamSpec& p : info.params) {

@@ -1,6 +1,6 @@
 #include "gateway/api/json_views.hpp"
 
-#include "common/fusion/estimator_registry.hpp"
+#include "common/fusion/estimator_wire_id.hpp"
 
 #include <cmath>
 #include <string>
@@ -11,12 +11,12 @@ namespace {
 // JSON has no NaN: a component the node could not compute is sent as null.
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-/// The registry name of estimator `id` (the index the wire uses), or null for an id this build
-/// does not know.
+/// The registry name of the estimator with wire id `id`, or null for an id this build does not
+/// know (the key "estimator_id" beside it still shows the number).
 nlohmann::json estimator_name(std::uint32_t id) {
-    const auto registry = estimator_registry();
-    if (id >= registry.size()) return nullptr;
-    return std::string(registry[id].name);
+    const auto name = estimator_name_for_wire_id(id);
+    if (!name) return nullptr;
+    return std::string(*name);
 }
 
 }  // namespace

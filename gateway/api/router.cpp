@@ -3,6 +3,7 @@
 #include "gateway/api/json_views.hpp"
 
 #include "common/fusion/estimator_registry.hpp"
+#include "common/fusion/estimator_wire_id.hpp"
 
 #include <boost/beast/http/field.hpp>
 #include <boost/beast/http/verb.hpp>
@@ -251,8 +252,8 @@ HttpResponse ApiRouter::command(const HttpRequest& req, std::uint16_t node_id, s
             return error(req, http::status::bad_request, "set_estimator needs \"estimator\": a name");
         }
         const std::string wanted = it->get<std::string>();
-        const auto id = estimator_index(wanted);
-        if (!id) {
+        const auto id = estimator_wire_id(wanted);
+        if (!id || !find_estimator(wanted)) {
             std::string known;
             for (const EstimatorInfo& e : estimator_registry()) known += (known.empty() ? "" : ", ") + std::string(e.name);
             return error(req, http::status::bad_request, "unknown estimator '" + wanted + "'; known: " + known);
