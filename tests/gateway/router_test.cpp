@@ -1,6 +1,7 @@
 #include "gateway/api/router.hpp"
 
-#include "common/fusion/estimator_registry.hpp"
+#include "gateway/api/json_views.hpp"
+#include "common/fusion/estimator_wire_id.hpp"
 #include "test_db.hpp"
 
 #include <boost/beast/http/verb.hpp>
@@ -162,10 +163,9 @@ TEST_F(RouterTest, CommandEndpointQueuesV1Commands) {
     j = json_of(res);
     EXPECT_EQ(j["action"], "set_estimator");
     EXPECT_EQ(j["estimator"], "madgwick");
-    const std::uint32_t index = commands.pending(1)->argument;
-    ASSERT_LT(index, estimator_registry().size());
-    EXPECT_EQ(estimator_registry()[index].name, "madgwick");
-    EXPECT_EQ(j["estimator_id"], index);
+    // madgwick's fixed wire id (tests/common/estimator_wire_id_test.cpp pins the table).
+    EXPECT_EQ(commands.pending(1)->argument, 8u);
+    EXPECT_EQ(j["estimator_id"], 8);
 
     // The node refuses it: the node list says so.
     commands.on_ack(1, {j["seq"].get<std::uint32_t>(), wire::v1::AckResult::refused}, 7000);
@@ -179,6 +179,40 @@ TEST_F(RouterTest, CommandEndpointQueuesV1Commands) {
     }
     EXPECT_EQ(commands.pending(1)->code, wire::v1::CommandCode::stop_recording);
     EXPECT_EQ(json_of(res)["action"], "stop");
+}
+
+// Every estimator goes out under its fixed wire id, and a node's status or a command with an id
+// this build has no estimator for shows the number and a null name, read from nowhere.
+TEST_F(RouterTest, EstimatorsTravelUnderTheirFixedWireIds) {
+    for (const EstimatorWireId& e : estimator_wire_ids()) {
+        const auto res = call(http::verb::post, "/api/nodes/1/command",
+                              R"({"command":"set_estimator","estimator":")" + std::string(e.name) + "\"}");
+        ASSERT_EQ(res.result(), http::status::accepted) << e.name << ": " << res.body();
+        EXPECT_EQ(commands.pending(1)->argument, e.id) << e.name;
+        EXPECT_EQ(json_of(res)["estimator"], std::string(e.name));
+        EXPECT_EQ(json_of(res)["estimator_id"], e.id);
+    }
+    wire::v1::StatusReport s;
+    s.sample_rate_hz = 100;
+    s.fix_interval_10ms = 100;
+    for (const EstimatorWireId& e : estimator_wire_ids()) {
+        s.estimator_id = e.id;
+        status.on_status(1, s, 4000);
+        EXPECT_EQ(json_of(call(http::verb::get, "/api/nodes/1"))["status"]["estimator"], std::string(e.name)) << e.id;
+    }
+    for (std::uint32_t unknown : {estimator_wire_ids().back().id + 1, 0xFFFFFFFFu}) {
+        s.estimator_id = unknown;
+        status.on_status(1, s, 5000);
+        const auto st = json_of(call(http::verb::get, "/api/nodes/1"))["status"];
+        EXPECT_TRUE(st["estimator"].is_null()) << st;
+        EXPECT_EQ(st["estimator_id"], unknown);
+        // A command entry with such an argument (e.g. issued by a newer gateway on the same
+        // database) is shown the same way.
+        const CommandBook::Entry entry{{9, wire::v1::CommandCode::set_estimator, unknown}, 1, CommandBook::State::pending, 0};
+        const auto j = to_json(entry);
+        EXPECT_TRUE(j["estimator"].is_null()) << j;
+        EXPECT_EQ(j["estimator_id"], unknown);
+    }
 }
 
 TEST_F(RouterTest, CommandEndpointErrorsSayWhatIsWrong) {
@@ -246,7 +280,7 @@ TEST_F(RouterTest, NodesShowTheLatestStatusAndLink) {
         EXPECT_EQ(st["sample_rate_hz"], 100);
         EXPECT_DOUBLE_EQ(st["fix_interval_s"].get<double>(), 0.5);
         EXPECT_EQ(st["estimator_id"], 0);
-        EXPECT_EQ(st["estimator"], std::string(estimator_registry()[0].name));
+        EXPECT_EQ(st["estimator"], "angular-rate");  // wire id 0
         EXPECT_EQ(st["queue_depth"], 17);
         EXPECT_EQ(st["imu_errors"], 1);
         EXPECT_EQ(st["radio_errors"], 2);

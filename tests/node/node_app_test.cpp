@@ -228,6 +228,52 @@ TEST(NodeAppV1, SpeaksV1ExecutesCommandsOnceAndDeliversAcrossARestart) {
     app.stop();
 }
 
+// The status frame names the running estimator by its fixed wire id, and set-estimator obeys the
+// same ids (common/fusion/estimator_wire_id.cpp: madgwick 8, tilt 15); an id without an estimator
+// is refused and changes nothing.
+TEST(NodeAppV1, EstimatorIdsOnTheWireAreTheFixedWireIds) {
+    const testing::TempDir dir("reckon-node-v1");
+    TestGateway gw(testing::test_key(1), 6);
+    NodeConfig c;
+    c.key = testing::write_key_file(dir / "node-6.json", 6);
+    c.log_dir = dir / "logs";
+    c.http = {"127.0.0.1", 0};
+    c.air = {"127.0.0.1", gw.port()};
+    c.region = "none";
+    c.status_interval_s = 1.0;
+    c.rate_hz = 50.0;
+    c.fix_rate_hz = 10.0;
+    c.algorithm = "madgwick";
+    boost::asio::io_context io;
+    NodeApp app(io, c, sim_imu(c));
+    app.start();
+    ASSERT_TRUE(run_until(io, [&] { return gw.with([](TestGateway& g) { return g.last_status.has_value(); }); }, 3000ms));
+    EXPECT_EQ(gw.with([](TestGateway& g) { return g.last_status->estimator_id; }), 8u);
+
+    gw.command({1, v1::CommandCode::set_estimator, 15});
+    ASSERT_TRUE(run_until(io, [&] { return gw.with([](TestGateway& g) { return !g.acks.empty(); }); }, 2000ms));
+    gw.with([](TestGateway& g) {
+        g.last_status.reset();
+        return 0;
+    });
+    ASSERT_TRUE(run_until(io, [&] { return gw.with([](TestGateway& g) { return g.last_status.has_value(); }); }, 3000ms));
+    EXPECT_EQ(gw.with([](TestGateway& g) { return g.acks[0]; }), (v1::CommandAck{1, v1::AckResult::done}));
+    EXPECT_EQ(gw.with([](TestGateway& g) { return g.last_status->estimator_id; }), 15u);
+    EXPECT_EQ(app.status().at("estimator").get<std::string>(), "tilt");
+
+    gw.command({2, v1::CommandCode::set_estimator, 16});  // one past the table: no estimator
+    ASSERT_TRUE(run_until(io, [&] { return gw.with([](TestGateway& g) { return g.acks.size() >= 2; }); }, 2000ms));
+    gw.with([](TestGateway& g) {
+        g.last_status.reset();
+        return 0;
+    });
+    ASSERT_TRUE(run_until(io, [&] { return gw.with([](TestGateway& g) { return g.last_status.has_value(); }); }, 3000ms));
+    EXPECT_EQ(gw.with([](TestGateway& g) { return g.acks[1]; }), (v1::CommandAck{2, v1::AckResult::refused}));
+    EXPECT_EQ(gw.with([](TestGateway& g) { return g.last_status->estimator_id; }), 15u);
+    EXPECT_EQ(app.status().at("estimator").get<std::string>(), "tilt");
+    app.stop();
+}
+
 TEST(NodeAppV1, RefusesToStartWithoutAUsableKey) {
     const testing::TempDir dir("reckon-node-v1");
     boost::asio::io_context io;
