@@ -89,16 +89,17 @@ wait_for_clang() {
 stage "ctest (every suite; clang builds beside it)" ctest --test-dir "$build_dir" --output-on-failure -j"$jobs" --timeout 300
 stage "build (clang, sanitizers; rest after ctest)" wait_for_clang
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-stage "fuzz targets (libFuzzer)" ctest --test-dir "$san_dir" -L fuzz --output-on-failure -j"$jobs"
-# Only SANITIZED_SUITES were built here; ctest lists the others as *_NOT_BUILT. Two tests are left
-# to the gcc run. One starts the gateway with 64 descriptors and uses them all up, and then the
-# sanitizer runtime itself cannot get one (it checks memory through a pipe before its vptr check,
-# and reports a valid Boost.System error category as "invalid vptr"). The other cuts the air for
+# The fuzz targets (label fuzz: a fixed-seed libFuzzer session each) and the suites run as one
+# ctest, so that neither waits for the other's last test. Only SANITIZED_SUITES were built here;
+# ctest lists the others as *_NOT_BUILT. Three tests are left to the gcc run. One starts the
+# gateway with 64 descriptors and uses them all up, and then the sanitizer runtime itself cannot
+# get one (it checks memory through a pipe before its vptr check, and reports a valid Boost.System
+# error category as "invalid vptr"). The second cuts the air for
 # 60 s and checks that every fix arrives once after it: a minute and a half of waiting, the longest
 # test by far, through code paths the other sanitized tests run too (the node's journal, resends,
 # receipts, the gateway's duplicate check). A third simulates an hour of SF12 traffic through the
 # duty-cycle planner (about a minute at -O0 under the sanitizers, the longest there); the SF7 hour
 # beside it runs the same code under them in seconds.
-stage "suites under ASan + UBSan" ctest --test-dir "$san_dir" -LE 'fuzz|browser|deploy' \
+stage "fuzz targets and suites under ASan + UBSan" ctest --test-dir "$san_dir" -LE 'browser|deploy' \
   -E '_NOT_BUILT$|UsedUpDescriptorsDoNotSpinTheGatewayAndItRecovers|StoreAndForwardFillsA60SecondOutageWithEveryFixOnce|SimulatedHourAtSf12StaysInBudgetAndQueuesTheRest' \
   --output-on-failure -j"$jobs" --timeout 600

@@ -316,16 +316,19 @@ TEST_F(WebSocketBounds, UpgradesPastMaxClientsAreRefusedWith503AndCounted) {
 }
 
 TEST_F(WebSocketBounds, ASlowClientDropsItsOwnOldestMessagesCountedPerClient) {
+    // The reader must keep up, or it drops too: it may fall behind by a whole queue, 256 messages,
+    // 16 frames of 10 ms or 160 ms of being descheduled (a loaded CI machine, the sanitizers). At
+    // 64 messages and 2 ms the reader lost 2 of 1600 once beside the fuzz targets.
     GatewayConfig c;
-    c.ws_queue_limit = 64;
+    c.ws_queue_limit = 256;
     start(c);
     FeedClient stalled(http_port_, 4096);  // never reads
     ReadingClient reader(http_port_);
     ASSERT_TRUE(eventually([&] { return stat("ws_clients") == 2; }, 5s));
 
     constexpr int kFrames = 100;
-    constexpr int kPerFrame = 16;
-    send_fixes(kFrames, kPerFrame, 2ms);
+    constexpr int kPerFrame = 16;  // 1600 messages: the stalled client's queue overflows many times
+    send_fixes(kFrames, kPerFrame, 10ms);
     ASSERT_TRUE(eventually([&] { return reader.received() == kFrames * kPerFrame; }, 10s))
         << "the reading client got " << reader.received() << " of " << kFrames * kPerFrame;
 
@@ -336,7 +339,7 @@ TEST_F(WebSocketBounds, ASlowClientDropsItsOwnOldestMessagesCountedPerClient) {
     const auto& fast = s["ws_client_queues"][1];
     EXPECT_LT(slow.at("id").get<std::uint64_t>(), fast.at("id").get<std::uint64_t>());
     EXPECT_GT(slow.at("dropped").get<std::uint64_t>(), 0u) << s.dump();
-    EXPECT_EQ(slow.at("queued"), 64) << s.dump();  // full, and no more than its limit
+    EXPECT_EQ(slow.at("queued"), c.ws_queue_limit) << s.dump();  // full, and no more than its limit
     EXPECT_EQ(fast.at("dropped"), 0) << s.dump();
     EXPECT_EQ(fast.at("queued"), 0) << s.dump();
     EXPECT_EQ(s.at("ws_dropped"), slow.at("dropped")) << s.dump();
