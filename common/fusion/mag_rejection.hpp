@@ -7,6 +7,12 @@
 
 namespace reckon {
 
+/// Whether the update of `estimator` that has just fused `s` had a magnetometer reading to judge:
+/// the estimator uses the magnetometer, `s` had a reading and the sample was fused.
+inline bool mag_judged(const Estimator& estimator, const ImuSample& s) noexcept {
+    return estimator.uses_magnetometer() && s.mag_uT && !estimator.flags().input_rejected;
+}
+
 /// Whether the update of `estimator` that has just fused `s` rejected a magnetometer reading:
 /// the estimator uses the magnetometer, `s` had a reading, the sample was fused (not
 /// input_rejected, whose flags are the previous sample's) and flags().mag_ignored is set after
@@ -16,9 +22,7 @@ namespace reckon {
 /// the only one that judges the field's consistency). A reading used with a reduced gain (reckon
 /// after its longest full rejection) counts as used. Call it right after update().
 inline bool mag_rejected(const Estimator& estimator, const ImuSample& s) noexcept {
-    if (!estimator.uses_magnetometer() || !s.mag_uT) return false;
-    const EstimatorFlags f = estimator.flags();
-    return !f.input_rejected && f.mag_ignored;
+    return mag_judged(estimator, s) && estimator.flags().mag_ignored;
 }
 
 /// A running count of mag_rejected() samples and whether the field is judged disturbed now: the
@@ -31,7 +35,7 @@ struct MagRejectionTracker {
 
     /// Observes the update of `estimator` that fused `s`; returns mag_rejected(estimator, s).
     bool observe(const Estimator& estimator, const ImuSample& s) noexcept {
-        if (!estimator.uses_magnetometer() || !s.mag_uT || estimator.flags().input_rejected) return false;
+        if (!mag_judged(estimator, s)) return false;
         const bool rejected = estimator.flags().mag_ignored;
         ++mag_samples;
         if (rejected) ++rejected_samples;
